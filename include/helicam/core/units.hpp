@@ -1,0 +1,14 @@
+#pragma once
+/// \file Angle constants and conversions. Angles are radians inside helicam; degrees only at the edges.
+
+#include <numbers>
+
+namespace helicam::core {
+
+inline constexpr double pi = std::numbers::pi;
+inline constexpr double two_pi = 2.0 * std::numbers::pi;
+
+constexpr double deg_to_rad(double deg) { return deg * (pi / 180.0); }
+constexpr double rad_to_deg(double rad) { return rad * (180.0 / pi); }
+
+}  // namespace helicam::core

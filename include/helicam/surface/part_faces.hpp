@@ -1,0 +1,93 @@
+#pragma once
+/// \file The exact faces of each part of the drive in its own frame (z along the drive axis, the working
+/// face toward +z for the cam and the gear). A part is the region R_f <= r <= R_a, phi in its angular
+/// extent, lower(phi) <= z <= upper(phi); its flanks are the helicoid pieces of those bounds, its edges
+/// the radial lines where flanks meet, and its closing faces the cylinders, planes and sides around it.
+
+#include <optional>
+#include <vector>
+
+#include "helicam/drive/drive_design.hpp"
+#include "helicam/drive/profile.hpp"
+#include "helicam/surface/helicoid_flank.hpp"
+
+namespace helicam::surface {
+
+enum class PartKind {
+  WaveGenerator,     ///< face cam with U waves
+  EndFaceGear,       ///< end face gear with z_E teeth
+  OscillatingTooth,  ///< one oscillating tooth, rear end (cam side) and front end (gear side)
+};
+
+enum class ToothEnd { None, Rear, Front };
+
+/// A flank patch with its place in the part.
+struct Flank {
+  HelicoidFlank surface;
+  drive::FlankKind kind = drive::FlankKind::Working;
+  int index = 0;                ///< wave (cam) or tooth (gear) number, 0-based; 0 on the oscillating tooth
+  ToothEnd end = ToothEnd::None;
+};
+
+/// A radial straight line r in [r_min, r_max] at angle phi and height z where two flanks meet.
+struct EdgeLine {
+  double phi_rad = 0.0;
+  double z_mm = 0.0;
+  double r_min_mm = 0.0;
+  double r_max_mm = 0.0;
+  bool convex = false;  ///< true: a crest or tip (material angle < 180 deg); false: a root
+};
+
+/// Axial bound of a part: a plane z = z_mm, or a profile raised by z_mm.
+struct AxialBound {
+  std::optional<drive::AngularProfile> profile;  ///< empty: a plane
+  double z_mm = 0.0;                             ///< plane height, or the profile's offset [mm]
+  double z_at(double phi_rad) const { return profile ? profile->z_at(phi_rad) + z_mm : z_mm; }
+};
+
+enum class ClosingKind {
+  InnerCylinder,  ///< r = r_inner, normal toward the axis
+  OuterCylinder,  ///< r = r_outer, normal away from the axis
+  BottomPlane,    ///< z = lower plane, normal -z
+  SidePlaneStart, ///< phi = phi_begin, normal toward -phi
+  SidePlaneEnd,   ///< phi = phi_end, normal toward +phi
+};
+
+/// A non-flank face needed to close the part; its other edges are the part's axial bounds.
+struct ClosingFace {
+  ClosingKind kind = ClosingKind::InnerCylinder;
+  double value = 0.0;  ///< radius [mm], z [mm] or angle [rad], by kind
+};
+
+struct PartFaces {
+  PartKind part = PartKind::WaveGenerator;
+  double r_inner_mm = 0.0;
+  double r_outer_mm = 0.0;
+  bool full_turn = true;      ///< the part goes all round the axis (cam, gear)
+  double phi_begin_rad = 0.0; ///< angular extent (a full turn: phi_begin + 2 pi)
+  double phi_end_rad = 0.0;
+  AxialBound lower;
+  AxialBound upper;
+  std::vector<Flank> flanks;
+  std::vector<EdgeLine> edges;
+  std::vector<ClosingFace> closing;
+};
+
+/// Sizes of the part bodies that the drive design leaves open.
+struct PartBodyOptions {
+  double cam_base_mm = 10.0;    ///< cam hub thickness below the roots [mm]
+  double gear_base_mm = 10.0;   ///< gear body thickness below the roots (gear frame) [mm]
+  double tooth_body_mm = 10.0;  ///< straight length of the oscillating tooth between its rear and front wedges [mm]
+};
+
+PartFaces wave_generator_faces(const drive::DriveDesign& d, const PartBodyOptions& options = {});
+PartFaces end_face_gear_faces(const drive::DriveDesign& d, const PartBodyOptions& options = {});
+PartFaces oscillating_tooth_faces(const drive::DriveDesign& d, const PartBodyOptions& options = {});
+
+/// Length of the oscillating tooth from its rear vertex to its front vertex [mm].
+double tooth_length_mm(const drive::DriveDesign& d, const PartBodyOptions& options = {});
+
+/// Exact volume of the part [mm^3]: (r_outer^2 - r_inner^2) / 2 times the integral of upper - lower over phi.
+double volume_mm3(const PartFaces& part);
+
+}  // namespace helicam::surface

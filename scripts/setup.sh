@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Installs helicam's build and test dependencies from Debian 12's packages.
+# Idempotent: when every package is already installed it returns in about a second.
+# Usage: scripts/setup.sh [--with-outside-checkers]
+#   --with-outside-checkers  also install the outside programs the tests validate against
+#                            (FreeCAD's freecadcmd for STEP, LinuxCNC's rs274 for G-code).
+set -euo pipefail
+
+packages=(
+  cmake ninja-build g++ pkg-config
+  libocct-foundation-dev libocct-modeling-data-dev libocct-modeling-algorithms-dev libocct-data-exchange-dev
+  libcgal-dev libeigen3-dev libvtk9-dev libgtest-dev libgmock-dev libbenchmark-dev
+  libfmt-dev libspdlog-dev libtomlplusplus-dev nlohmann-json3-dev libcli11-dev libtbb-dev
+  xvfb xauth python3
+)
+if [[ "${1:-}" == "--with-outside-checkers" ]]; then
+  packages+=(freecad-python3 linuxcnc-uspace)
+fi
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [[ ${#missing[@]} -eq 0 ]]; then
+  echo "setup: all ${#packages[@]} packages already installed"
+  exit 0
+fi
+
+SUDO=""
+if [[ $(id -u) -ne 0 ]]; then SUDO="sudo"; fi
+echo "setup: installing ${#missing[@]} packages: ${missing[*]}"
+$SUDO apt-get update -qq
+DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends \
+  -o DPkg::Lock::Timeout=600 "${missing[@]}"

@@ -1,0 +1,24 @@
+helicam_module(core
+  SOURCES core/error.cpp
+  PUBLIC_DEPS Eigen3::Eigen
+  PRIVATE_DEPS fmt::fmt)
+
+helicam_module(drive
+  SOURCES drive/profile.cpp drive/drive_design.cpp drive/meshing.cpp drive/design_summary.cpp
+  PUBLIC_DEPS helicam::core
+  PRIVATE_DEPS fmt::fmt)
+
+helicam_module(surface
+  SOURCES surface/helicoid_flank.cpp surface/part_faces.cpp
+  PUBLIC_DEPS helicam::drive)
+
+helicam_module(job
+  SOURCES job/job_file.cpp job/report_json.cpp
+  PUBLIC_DEPS helicam::drive nlohmann_json::nlohmann_json
+  PRIVATE_DEPS tomlplusplus::tomlplusplus fmt::fmt)
+
+add_executable(helicam cli/main.cpp cli/cmd_design.cpp)
+target_link_libraries(helicam PRIVATE helicam::job CLI11::CLI11 spdlog::spdlog fmt::fmt)
+helicam_warnings(helicam)
+target_compile_definitions(helicam PRIVATE HELICAM_VERSION="${PROJECT_VERSION}")
+set_target_properties(helicam PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,0 +1,38 @@
+#include "helicam/core/error.hpp"
+
+#include <fmt/format.h>
+
+namespace helicam::core {
+
+std::string format(const Diagnostic& d) {
+  std::string out;
+  if (!d.file.empty()) {
+    out += d.file;
+    if (d.line > 0) out += fmt::format(":{}", d.line);
+    if (d.line > 0 && d.column > 0) out += fmt::format(":{}", d.column);
+    out += ": ";
+  }
+  if (!d.key.empty()) {
+    out += d.key;
+    if (!d.value.empty()) out += " = " + d.value;
+    out += ": ";
+  }
+  out += d.message;
+  return out;
+}
+
+namespace {
+std::string join(const std::vector<Diagnostic>& diagnostics) {
+  std::string out;
+  for (const auto& d : diagnostics) {
+    if (!out.empty()) out += '\n';
+    out += format(d);
+  }
+  return out;
+}
+}  // namespace
+
+InvalidInput::InvalidInput(std::vector<Diagnostic> diagnostics)
+    : std::runtime_error(join(diagnostics)), diagnostics_(std::move(diagnostics)) {}
+
+}  // namespace helicam::core

@@ -1,0 +1,24 @@
+# One test program per module; tests mirror the headers they test.
+function(helicam_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_DEPS} GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE HELICAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  helicam_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+helicam_test(drive_tests
+  SOURCES drive/drive_design_test.cpp drive/profile_test.cpp drive/meshing_test.cpp drive/design_summary_test.cpp
+  DEPS helicam::drive)
+helicam_test(surface_tests
+  SOURCES surface/helicoid_flank_test.cpp surface/part_faces_test.cpp
+  DEPS helicam::surface)
+helicam_test(job_tests
+  SOURCES job/job_file_test.cpp job/report_json_test.cpp
+  DEPS helicam::job)
+helicam_test(cli_tests
+  SOURCES cli/design_command_test.cpp
+  DEPS helicam::core)
+target_compile_definitions(cli_tests PRIVATE HELICAM_EXE="$<TARGET_FILE:helicam>")
+add_dependencies(cli_tests helicam)

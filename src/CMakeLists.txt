@@ -1,5 +1,5 @@
 helicam_module(core
-  SOURCES core/error.cpp
+  SOURCES core/error.cpp core/atomic_file.cpp
   PUBLIC_DEPS Eigen3::Eigen
   PRIVATE_DEPS fmt::fmt)
 

@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Installs helicam's build and test dependencies from Debian 12's packages.
 # Idempotent: when every package is already installed it returns in about a second.
-# Usage: scripts/setup.sh [--with-outside-checkers]
-#   --with-outside-checkers  also install the outside programs the tests validate against
-#                            (FreeCAD's freecadcmd for STEP, LinuxCNC's rs274 for G-code).
+# Usage: scripts/setup.sh
+# Besides the libraries it installs the outside programs the tests validate against:
+# FreeCAD's freecadcmd (STEP) and LinuxCNC's rs274 (G-code).
 set -euo pipefail
 
 packages=(
@@ -12,10 +12,8 @@ packages=(
   libcgal-dev libeigen3-dev libvtk9-dev libgtest-dev libgmock-dev libbenchmark-dev
   libfmt-dev libspdlog-dev libtomlplusplus-dev nlohmann-json3-dev libcli11-dev libtbb-dev
   xvfb xauth python3
+  freecad-python3 linuxcnc-uspace
 )
-if [[ "${1:-}" == "--with-outside-checkers" ]]; then
-  packages+=(freecad-python3 linuxcnc-uspace)
-fi
 
 missing=()
 for p in "${packages[@]}"; do

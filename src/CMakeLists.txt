@@ -17,6 +17,9 @@ helicam_module(job
   PUBLIC_DEPS helicam::drive nlohmann_json::nlohmann_json
   PRIVATE_DEPS tomlplusplus::tomlplusplus fmt::fmt)
 
+add_subdirectory(mesh)
+add_subdirectory(cad)
+
 add_executable(helicam cli/main.cpp cli/cmd_design.cpp)
 target_link_libraries(helicam PRIVATE helicam::job CLI11::CLI11 spdlog::spdlog fmt::fmt)
 helicam_warnings(helicam)

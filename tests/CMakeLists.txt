@@ -22,3 +22,6 @@ helicam_test(cli_tests
   DEPS helicam::core)
 target_compile_definitions(cli_tests PRIVATE HELICAM_EXE="$<TARGET_FILE:helicam>")
 add_dependencies(cli_tests helicam)
+
+add_subdirectory(mesh)
+add_subdirectory(cad)

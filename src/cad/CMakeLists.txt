@@ -1,0 +1,1 @@
+# Module cad: OpenCASCADE B-rep solids and STEP export (OCCT kept inside).

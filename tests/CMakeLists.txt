@@ -19,7 +19,7 @@ helicam_test(job_tests
   DEPS helicam::job)
 helicam_test(cli_tests
   SOURCES cli/design_command_test.cpp
-  DEPS helicam::core)
+  DEPS nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_tests PRIVATE HELICAM_EXE="$<TARGET_FILE:helicam>")
 add_dependencies(cli_tests helicam)
 

@@ -21,7 +21,8 @@ constexpr std::size_t kMaxJobFileBytes = 1 << 20;  // job files are a few hundre
 /// Reads the [design] table into a spec, collecting problems and remembering where each key is.
 class DesignReader {
  public:
-  DesignReader(const toml::table& table, std::string source) : table_(table), source_(std::move(source)) {}
+  DesignReader(const toml::table& table, std::string_view text, std::string source)
+      : table_(table), text_(text), source_(std::move(source)) {}
 
   drive::DesignSpec read() {
     static const std::set<std::string, std::less<>> known = {
@@ -64,6 +65,7 @@ class DesignReader {
     if (const toml::node* node = table_.get(d.key)) {
       d.line = static_cast<int>(node->source().begin.line);
       d.column = static_cast<int>(node->source().begin.column);
+      d.value = as_written(*node);
     } else if (!d.key.empty()) {
       d.line = static_cast<int>(table_.source().begin.line);
     }
@@ -81,9 +83,7 @@ class DesignReader {
     d.key = "design." + key;
     d.line = static_cast<int>(node->source().begin.line);
     d.column = static_cast<int>(node->source().begin.column);
-    std::ostringstream text;
-    node->visit([&text](const auto& v) { text << v; });
-    d.value = text.str();
+    d.value = as_written(*node);
     d.message = std::move(message);
     problems_.push_back(std::move(d));
   }
@@ -114,7 +114,28 @@ class DesignReader {
     return node->value<double>();
   }
 
+  /// The value's text in the file (single-line values), else its TOML form.
+  std::string as_written(const toml::node& node) const {
+    const toml::source_region& where = node.source();
+    if (where.begin.line == where.end.line && where.end.column > where.begin.column) {
+      std::size_t start = 0;
+      for (toml::source_index line = 1; line < where.begin.line && start != std::string_view::npos; ++line) {
+        start = text_.find('\n', start);
+        if (start != std::string_view::npos) ++start;
+      }
+      if (start != std::string_view::npos) {
+        const std::string_view line_text = text_.substr(start, text_.find('\n', start) - start);
+        const std::size_t from = where.begin.column - 1;
+        if (from < line_text.size()) return std::string(line_text.substr(from, where.end.column - where.begin.column));
+      }
+    }
+    std::ostringstream out;
+    node.visit([&out](const auto& v) { out << v; });
+    return out.str();
+  }
+
   const toml::table& table_;
+  std::string_view text_;
   std::string source_;
   std::vector<Diagnostic> problems_;
   std::set<std::string> failed_;
@@ -151,7 +172,7 @@ Job parse_job(std::string_view text, const std::string& source) {
     throw core::InvalidInput(std::move(problems));
   }
 
-  DesignReader reader(*design_table, source);
+  DesignReader reader(*design_table, text, source);
   const drive::DesignSpec spec = reader.read();
   problems.insert(problems.end(), reader.problems().begin(), reader.problems().end());
   const drive::DesignResult result = drive::make_design(spec);

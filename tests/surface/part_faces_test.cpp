@@ -1,1 +1,105 @@
+#include "helicam/surface/part_faces.hpp"
+
 #include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "../support/designs.hpp"
+#include "helicam/core/units.hpp"
+
+namespace helicam::surface {
+namespace {
+
+using drive::FlankKind;
+
+/// Neighbouring flanks meet: each flank ends where the next begins, at the same height (watertight face).
+void expect_chain(const PartFaces& part, ToothEnd end) {
+  std::vector<const Flank*> chain;
+  for (const Flank& f : part.flanks) {
+    if (f.end == end) chain.push_back(&f);
+  }
+  for (std::size_t i = 1; i < chain.size(); ++i) {
+    const HelicoidFlank& a = chain[i - 1]->surface;
+    const HelicoidFlank& b = chain[i]->surface;
+    EXPECT_NEAR(a.domain.phi_max_rad, b.domain.phi_min_rad, 1e-12);
+    EXPECT_NEAR(a.z_at(a.domain.phi_max_rad), b.z_at(b.domain.phi_min_rad), 1e-11);
+  }
+  if (part.full_turn) {
+    const HelicoidFlank& first = chain.front()->surface;
+    const HelicoidFlank& last = chain.back()->surface;
+    EXPECT_NEAR(last.domain.phi_max_rad - first.domain.phi_min_rad, core::two_pi, 1e-12);
+    EXPECT_NEAR(last.z_at(last.domain.phi_max_rad), first.z_at(first.domain.phi_min_rad), 1e-11);
+  }
+}
+
+TEST(PartFaces, WaveGeneratorHasUWavesOfTwoFlanks) {
+  for (const drive::DriveDesign& d : {test::d1(), test::d2()}) {
+    const PartFaces cam = wave_generator_faces(d);
+    ASSERT_EQ(cam.flanks.size(), 2u * d.U);
+    expect_chain(cam, ToothEnd::None);
+    int crests = 0;
+    for (const EdgeLine& e : cam.edges) {
+      crests += e.convex;
+      EXPECT_NEAR(e.z_mm, e.convex ? d.h_mm : 0.0, 1e-12);
+    }
+    EXPECT_EQ(crests, d.U);
+    EXPECT_EQ(cam.edges.size(), 2u * d.U);
+    for (const Flank& f : cam.flanks) {
+      EXPECT_EQ(f.surface.outward, +1);
+      EXPECT_EQ(f.kind == FlankKind::Working, f.surface.pitch_mm_per_rad > 0);
+      const double extent = f.surface.domain.phi_max_rad - f.surface.domain.phi_min_rad;
+      EXPECT_NEAR(std::abs(f.surface.pitch_mm_per_rad) * extent, d.h_mm, 1e-12);  // each flank rises h
+    }
+    EXPECT_EQ(cam.closing.size(), 3u);
+  }
+}
+
+TEST(PartFaces, EndFaceGearHasZETeeth) {
+  const drive::DriveDesign d = test::d2();
+  const PartFaces gear = end_face_gear_faces(d);
+  ASSERT_EQ(gear.flanks.size(), 2u * d.z_E);
+  expect_chain(gear, ToothEnd::None);
+  EXPECT_EQ(gear.edges.size(), 2u * d.z_E);
+  const double p_E1 = drive::pitches(d).E1;
+  for (const Flank& f : gear.flanks) {
+    if (f.kind == FlankKind::Working) {
+      EXPECT_DOUBLE_EQ(std::abs(f.surface.pitch_mm_per_rad), p_E1);
+    }
+  }
+}
+
+TEST(PartFaces, OscillatingToothHasTwoEndsAndSides) {
+  const drive::DriveDesign d = test::d2();
+  const PartFaces tooth = oscillating_tooth_faces(d);
+  ASSERT_EQ(tooth.flanks.size(), 4u);
+  expect_chain(tooth, ToothEnd::Rear);
+  expect_chain(tooth, ToothEnd::Front);
+  EXPECT_FALSE(tooth.full_turn);
+  EXPECT_NEAR(tooth.phi_end_rad - tooth.phi_begin_rad, d.tooth_width_rad, 1e-15);
+  // One convex tip at each end, no roots.
+  ASSERT_EQ(tooth.edges.size(), 2u);
+  EXPECT_TRUE(tooth.edges[0].convex);
+  EXPECT_TRUE(tooth.edges[1].convex);
+  EXPECT_NEAR(tooth.edges[0].z_mm, 0.0, 1e-15);
+  EXPECT_NEAR(tooth.edges[1].z_mm, tooth_length_mm(d), 1e-12);
+  for (const Flank& f : tooth.flanks) EXPECT_EQ(f.surface.outward, f.end == ToothEnd::Rear ? -1 : +1);
+  // Straight body of 10 mm between the rear feet (hU/z_E) and the front feet (L - h).
+  EXPECT_NEAR(tooth_length_mm(d), d.h_mm * d.U / d.z_E + 10.0 + d.h_mm, 1e-12);
+  EXPECT_EQ(tooth.closing.size(), 4u);
+}
+
+TEST(PartFaces, VolumesInClosedForm) {
+  const drive::DriveDesign d = test::d2();
+  const double ring = 0.5 * (45.0 * 45.0 - 30.0 * 30.0);
+  // A sawtooth of height h averages h/2 whatever lambda: V = ring * 2 pi (base + h/2).
+  EXPECT_NEAR(volume_mm3(wave_generator_faces(d)), ring * core::two_pi * (10.0 + 3.0), 1e-8);
+  EXPECT_NEAR(volume_mm3(end_face_gear_faces(d)), ring * core::two_pi * (10.0 + 3.0), 1e-8);
+  // Tooth: wedges of height hU/z_E and h over the full width average half their height.
+  const double w = d.tooth_width_rad;
+  const double L = tooth_length_mm(d);
+  const double mean_height = L - 0.5 * d.h_mm - 0.5 * d.h_mm * d.U / d.z_E;
+  EXPECT_NEAR(volume_mm3(oscillating_tooth_faces(d)), ring * w * mean_height, 1e-9);
+}
+
+}  // namespace
+}  // namespace helicam::surface

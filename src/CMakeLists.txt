@@ -10,11 +10,12 @@ helicam_module(drive
 
 helicam_module(surface
   SOURCES surface/helicoid_flank.cpp surface/part_faces.cpp
-  PUBLIC_DEPS helicam::drive)
+  PUBLIC_DEPS helicam::drive
+  PRIVATE_DEPS fmt::fmt)
 
 helicam_module(job
-  SOURCES job/job_file.cpp job/report_json.cpp
-  PUBLIC_DEPS helicam::drive nlohmann_json::nlohmann_json
+  SOURCES job/table_reader.cpp job/job_file.cpp job/report_json.cpp
+  PUBLIC_DEPS helicam::surface nlohmann_json::nlohmann_json
   PRIVATE_DEPS tomlplusplus::tomlplusplus fmt::fmt)
 
 add_subdirectory(mesh)

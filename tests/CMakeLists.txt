@@ -8,6 +8,9 @@ function(helicam_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+helicam_test(core_tests
+  SOURCES core/atomic_file_test.cpp
+  DEPS helicam::core)
 helicam_test(drive_tests
   SOURCES drive/drive_design_test.cpp drive/profile_test.cpp drive/meshing_test.cpp drive/design_summary_test.cpp
   DEPS helicam::drive)

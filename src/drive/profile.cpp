@@ -41,7 +41,51 @@ AngularProfile wedge(double psi, double vertex_rad, double left_pitch, FlankKind
   return p;
 }
 
+/// Splits every segment where it crosses z = level and replaces the parts on the cut side by lands.
+AngularProfile truncated(const AngularProfile& p, double level, bool above) {
+  const auto cut = [&](double z) { return above ? z > level : z < level; };
+  AngularProfile out;
+  out.period_rad = p.period_rad;
+  const auto push = [&out](ProfileSegment s) {
+    if (s.phi_end_rad <= s.phi_begin_rad) return;
+    // Adjacent lands merge into one.
+    if (s.kind == FlankKind::Land && !out.segments.empty() && out.segments.back().kind == FlankKind::Land) {
+      out.segments.back().phi_end_rad = s.phi_end_rad;
+      return;
+    }
+    out.segments.push_back(s);
+  };
+  for (const ProfileSegment& s : p.segments) {
+    const double z0 = s.z_begin_mm;
+    const double z1 = s.z_end_mm();
+    if (cut(z0) == cut(z1) || s.pitch_mm_per_rad == 0.0) {
+      if (cut(z0) || cut(z1)) {
+        push({s.phi_begin_rad, s.phi_end_rad, level, 0.0, FlankKind::Land});
+      } else {
+        push(s);
+      }
+      continue;
+    }
+    const double phi_cross = s.phi_begin_rad + (level - z0) / s.pitch_mm_per_rad;
+    const ProfileSegment first{s.phi_begin_rad, phi_cross, z0, s.pitch_mm_per_rad, s.kind};
+    const ProfileSegment second{phi_cross, s.phi_end_rad, level, s.pitch_mm_per_rad, s.kind};
+    const ProfileSegment land_first{s.phi_begin_rad, phi_cross, level, 0.0, FlankKind::Land};
+    const ProfileSegment land_second{phi_cross, s.phi_end_rad, level, 0.0, FlankKind::Land};
+    push(cut(z0) ? land_first : first);
+    push(cut(z0) ? second : land_second);
+  }
+  return out;
+}
+
 }  // namespace
+
+AngularProfile truncated_above(const AngularProfile& profile, double z_max_mm) {
+  return truncated(profile, z_max_mm, true);
+}
+
+AngularProfile truncated_below(const AngularProfile& profile, double z_min_mm) {
+  return truncated(profile, z_min_mm, false);
+}
 
 std::size_t AngularProfile::segment_index(double phi_rad) const {
   const double t = reduce(*this, phi_rad);

@@ -1,14 +1,12 @@
 #include "helicam/job/job_file.hpp"
 
 #include <fstream>
-#include <map>
-#include <set>
-#include <sstream>
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
 #include "helicam/core/units.hpp"
+#include "table_reader.hpp"
 
 namespace helicam::job {
 
@@ -17,129 +15,61 @@ namespace {
 using core::Diagnostic;
 
 constexpr std::size_t kMaxJobFileBytes = 1 << 20;  // job files are a few hundred bytes; refuse anything huge
+const std::vector<std::string> kTables = {"design", "parts"};
 
-/// Reads the [design] table into a spec, collecting problems and remembering where each key is.
-class DesignReader {
- public:
-  DesignReader(const toml::table& table, std::string_view text, std::string source)
-      : table_(table), text_(text), source_(std::move(source)) {}
-
-  drive::DesignSpec read() {
-    static const std::set<std::string, std::less<>> known = {
-        "U", "z_E", "z_O", "lambda", "h_mm", "R_f_mm", "R_a_mm", "hand", "tooth_width_deg", "friction_coefficient"};
-    for (const auto& [key, node] : table_) {
-      if (!known.contains(key.str())) {
-        problem(std::string(key.str()), &node, "unknown key in [design]; allowed keys: U, z_E, z_O, lambda, h_mm, "
-                                               "R_f_mm, R_a_mm, hand, tooth_width_deg, friction_coefficient");
-      }
-    }
-    drive::DesignSpec s;
-    s.U = integer("U", "waves on the wave generator, an integer >= 1");
-    s.z_E = integer("z_E", "teeth on the end face gear, an integer > U");
-    s.z_O = integer("z_O", "oscillating teeth, an integer");
-    s.lambda = number("lambda", "the asymmetry coefficient, a number in (0, 1)");
-    s.h_mm = number("h_mm", "the cam lift in mm, a number > 0");
-    s.R_f_mm = number("R_f_mm", "the inner flank radius in mm, a number > 0");
-    s.R_a_mm = number("R_a_mm", "the outer flank radius in mm, a number > R_f_mm");
-    if (const auto width_deg = number("tooth_width_deg", "the tooth width in degrees")) {
-      s.tooth_width_rad = core::deg_to_rad(*width_deg);
-    }
-    s.friction_coefficient = number("friction_coefficient", "a number >= 0").value_or(s.friction_coefficient);
-    if (const toml::node* node = table_.get("hand")) {
-      const auto text = node->value<std::string>();
-      if (text == "mirrored") {
-        s.hand = drive::FrontHand::Mirrored;
-      } else if (text == "literal") {
-        s.hand = drive::FrontHand::Literal;
-      } else {
-        problem("hand", node, "must be the string \"mirrored\" (consistent, the default) or \"literal\"");
-        failed_.insert("hand");
-      }
-    }
-    return s;
+drive::DesignSpec read_design(TableReader& t) {
+  t.reject_unknown({"U", "z_E", "z_O", "lambda", "h_mm", "R_f_mm", "R_a_mm", "hand", "tooth_width_deg",
+                    "friction_coefficient"});
+  drive::DesignSpec s;
+  s.U = t.integer("U", "waves on the wave generator, an integer >= 1");
+  s.z_E = t.integer("z_E", "teeth on the end face gear, an integer > U");
+  s.z_O = t.integer("z_O", "oscillating teeth, an integer");
+  s.lambda = t.number("lambda", "the asymmetry coefficient, a number in (0, 1)");
+  s.h_mm = t.number("h_mm", "the cam lift in mm, a number > 0");
+  s.R_f_mm = t.number("R_f_mm", "the inner flank radius in mm, a number > 0");
+  s.R_a_mm = t.number("R_a_mm", "the outer flank radius in mm, a number > R_f_mm");
+  if (const auto width_deg = t.number("tooth_width_deg", "the tooth width in degrees")) {
+    s.tooth_width_rad = core::deg_to_rad(*width_deg);
   }
-
-  /// Places a validation problem of key `key` (of table [design]) in the file.
-  Diagnostic locate(Diagnostic d) const {
-    d.file = source_;
-    if (const toml::node* node = table_.get(d.key)) {
-      d.line = static_cast<int>(node->source().begin.line);
-      d.column = static_cast<int>(node->source().begin.column);
-      d.value = as_written(*node);
-    } else if (!d.key.empty()) {
-      d.line = static_cast<int>(table_.source().begin.line);
-    }
-    d.key = "design." + d.key;
-    return d;
+  s.friction_coefficient = t.number("friction_coefficient", "a number >= 0").value_or(s.friction_coefficient);
+  if (const auto hand = t.choice("hand", {"mirrored", "literal"})) {
+    s.hand = *hand == "mirrored" ? drive::FrontHand::Mirrored : drive::FrontHand::Literal;
   }
+  return s;
+}
 
-  bool failed(const std::string& key) const { return failed_.contains(key); }
-  std::vector<Diagnostic>& problems() { return problems_; }
+surface::PartBodyOptions read_parts(TableReader& t) {
+  surface::PartBodyOptions o;
+  struct Key {
+    const char* name;
+    double* field;
+  };
+  const Key keys[] = {{"cam_base_mm", &o.cam_base_mm},
+                      {"gear_base_mm", &o.gear_base_mm},
+                      {"tooth_body_mm", &o.tooth_body_mm},
+                      {"cam_crest_truncation_mm", &o.cam_crest_truncation_mm},
+                      {"gear_crest_truncation_mm", &o.gear_crest_truncation_mm},
+                      {"cam_root_clearance_mm", &o.cam_root_clearance_mm},
+                      {"gear_root_clearance_mm", &o.gear_root_clearance_mm}};
+  std::vector<std::string> names;
+  for (const Key& k : keys) names.emplace_back(k.name);
+  t.reject_unknown(names);
+  for (const Key& k : keys) *k.field = t.number(k.name, "a length in mm").value_or(*k.field);
+  return o;
+}
 
- private:
-  void problem(const std::string& key, const toml::node* node, std::string message) {
-    Diagnostic d;
-    d.file = source_;
-    d.key = "design." + key;
+Diagnostic file_problem(const std::string& source, const std::string& key, const toml::node* node,
+                        std::string message) {
+  Diagnostic d;
+  d.file = source;
+  d.key = key;
+  if (node) {
     d.line = static_cast<int>(node->source().begin.line);
     d.column = static_cast<int>(node->source().begin.column);
-    d.value = as_written(*node);
-    d.message = std::move(message);
-    problems_.push_back(std::move(d));
   }
-
-  std::optional<int> integer(const char* key, const char* what) {
-    const toml::node* node = table_.get(key);
-    if (!node) return std::nullopt;
-    const auto v = node->value_exact<int64_t>();
-    if (!v) {
-      problem(key, node, fmt::format("must be an integer ({})", what));
-    } else if (*v < -1'000'000 || *v > 1'000'000) {
-      problem(key, node, fmt::format("is out of range: allowed |value| <= 1000000 ({})", what));
-    } else {
-      return static_cast<int>(*v);
-    }
-    failed_.insert(key);
-    return std::nullopt;
-  }
-
-  std::optional<double> number(const char* key, const char* what) {
-    const toml::node* node = table_.get(key);
-    if (!node) return std::nullopt;
-    if (!node->is_number()) {
-      problem(key, node, fmt::format("must be a number ({})", what));
-      failed_.insert(key);
-      return std::nullopt;
-    }
-    return node->value<double>();
-  }
-
-  /// The value's text in the file (single-line values), else its TOML form.
-  std::string as_written(const toml::node& node) const {
-    const toml::source_region& where = node.source();
-    if (where.begin.line == where.end.line && where.end.column > where.begin.column) {
-      std::size_t start = 0;
-      for (toml::source_index line = 1; line < where.begin.line && start != std::string_view::npos; ++line) {
-        start = text_.find('\n', start);
-        if (start != std::string_view::npos) ++start;
-      }
-      if (start != std::string_view::npos) {
-        const std::string_view line_text = text_.substr(start, text_.find('\n', start) - start);
-        const std::size_t from = where.begin.column - 1;
-        if (from < line_text.size()) return std::string(line_text.substr(from, where.end.column - where.begin.column));
-      }
-    }
-    std::ostringstream out;
-    node.visit([&out](const auto& v) { out << v; });
-    return out.str();
-  }
-
-  const toml::table& table_;
-  std::string_view text_;
-  std::string source_;
-  std::vector<Diagnostic> problems_;
-  std::set<std::string> failed_;
-};
+  d.message = std::move(message);
+  return d;
+}
 
 }  // namespace
 
@@ -158,30 +88,37 @@ Job parse_job(std::string_view text, const std::string& source) {
 
   std::vector<Diagnostic> problems;
   for (const auto& [key, node] : root) {
-    if (key.str() != "design") {
-      problems.push_back({source, std::string(key.str()), static_cast<int>(node.source().begin.line),
-                          static_cast<int>(node.source().begin.column), "",
-                          "unknown top-level key; allowed: the table [design]"});
+    if (std::find(kTables.begin(), kTables.end(), key.str()) == kTables.end()) {
+      problems.push_back(file_problem(source, std::string(key.str()), &node,
+                                      "unknown top-level key; allowed: the tables [design] and [parts]"));
+    } else if (!node.is_table()) {
+      problems.push_back(file_problem(source, std::string(key.str()), &node,
+                                      fmt::format("must be a table ([{}])", key.str())));
     }
   }
   const toml::table* design_table = root["design"].as_table();
   if (!design_table) {
-    const bool present = root.contains("design");
-    problems.push_back({source, "design", present ? static_cast<int>(root["design"].node()->source().begin.line) : 0, 0,
-                        "", present ? "must be a table ([design])" : "missing: the job needs a [design] table"});
+    if (!root.contains("design")) {
+      problems.push_back(file_problem(source, "design", nullptr, "missing: the job needs a [design] table"));
+    }
     throw core::InvalidInput(std::move(problems));
   }
 
-  DesignReader reader(*design_table, text, source);
-  const drive::DesignSpec spec = reader.read();
-  problems.insert(problems.end(), reader.problems().begin(), reader.problems().end());
+  TableReader design_reader(*design_table, "design", text, source);
+  const drive::DesignSpec spec = read_design(design_reader);
   const drive::DesignResult result = drive::make_design(spec);
-  for (const auto& p : result.problems) {
-    // A key that could not be read has its own problem already; do not judge its placeholder.
-    if (!reader.failed(p.key)) problems.push_back(reader.locate(p));
-  }
+  design_reader.add_located(result.problems);
+  problems.insert(problems.end(), design_reader.problems().begin(), design_reader.problems().end());
+
+  static const toml::table no_parts;
+  const toml::table* parts_table = root["parts"].as_table();
+  TableReader parts_reader(parts_table ? *parts_table : no_parts, "parts", text, source);
+  const surface::PartBodyOptions parts = read_parts(parts_reader);
+  if (result.design) parts_reader.add_located(surface::check_part_options(*result.design, parts));
+  problems.insert(problems.end(), parts_reader.problems().begin(), parts_reader.problems().end());
+
   if (!problems.empty() || !result.design) throw core::InvalidInput(std::move(problems));
-  return {source, *result.design};
+  return {source, *result.design, parts};
 }
 
 Job read_job_file(const std::filesystem::path& path) {

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <fmt/format.h>
+
 #include "helicam/core/units.hpp"
 
 namespace helicam::surface {
@@ -55,7 +57,16 @@ double integral(const PartFaces& part, const AxialBound& bound) {
   return sum + copies(part, *bound.profile) * one;
 }
 
-PartFaces face_part(PartKind kind, const drive::DriveDesign& d, AngularProfile face, double base_mm) {
+/// Highest point of the rear wedge and deepest point of the front wedge of the tooth (theoretical) [mm].
+double wedge_extent(const AngularProfile& profile, double sign) {
+  double extent = 0.0;
+  for (const auto& s : profile.segments) extent = std::max({extent, sign * s.z_begin_mm, sign * s.z_end_mm()});
+  return extent;
+}
+
+PartFaces face_part(PartKind kind, const drive::DriveDesign& d, AngularProfile face, double base_mm,
+                    double truncation_mm) {
+  if (truncation_mm > 0.0) face = drive::truncated_above(face, d.h_mm - truncation_mm);
   PartFaces part;
   part.part = kind;
   part.r_inner_mm = d.R_f_mm;
@@ -75,21 +86,18 @@ PartFaces face_part(PartKind kind, const drive::DriveDesign& d, AngularProfile f
 }  // namespace
 
 PartFaces wave_generator_faces(const drive::DriveDesign& d, const PartBodyOptions& options) {
-  return face_part(PartKind::WaveGenerator, d, drive::cam_profile(d), options.cam_base_mm);
+  return face_part(PartKind::WaveGenerator, d, drive::cam_profile(d), options.cam_base_mm,
+                   options.cam_crest_truncation_mm);
 }
 
 PartFaces end_face_gear_faces(const drive::DriveDesign& d, const PartBodyOptions& options) {
-  return face_part(PartKind::EndFaceGear, d, drive::gear_profile(d, drive::mating_gear_hand(d)), options.gear_base_mm);
+  return face_part(PartKind::EndFaceGear, d, drive::gear_profile(d, drive::mating_gear_hand(d)), options.gear_base_mm,
+                   options.gear_crest_truncation_mm);
 }
 
 double tooth_length_mm(const drive::DriveDesign& d, const PartBodyOptions& options) {
-  const AngularProfile rear = drive::tooth_rear_profile(d);
-  const AngularProfile front = drive::tooth_front_profile(d);
-  double rear_height = 0.0;
-  double front_depth = 0.0;
-  for (const auto& s : rear.segments) rear_height = std::max({rear_height, s.z_begin_mm, s.z_end_mm()});
-  for (const auto& s : front.segments) front_depth = std::max({front_depth, -s.z_begin_mm, -s.z_end_mm()});
-  return rear_height + options.tooth_body_mm + front_depth;
+  return wedge_extent(drive::tooth_rear_profile(d), +1.0) + options.tooth_body_mm +
+         wedge_extent(drive::tooth_front_profile(d), -1.0);
 }
 
 PartFaces oscillating_tooth_faces(const drive::DriveDesign& d, const PartBodyOptions& options) {
@@ -100,8 +108,12 @@ PartFaces oscillating_tooth_faces(const drive::DriveDesign& d, const PartBodyOpt
   part.full_turn = false;
   part.phi_begin_rad = -0.5 * d.tooth_width_rad;
   part.phi_end_rad = 0.5 * d.tooth_width_rad;
-  part.lower = {drive::tooth_rear_profile(d), 0.0};
-  part.upper = {drive::tooth_front_profile(d), tooth_length_mm(d, options)};
+  AngularProfile rear = drive::tooth_rear_profile(d);
+  AngularProfile front = drive::tooth_front_profile(d);
+  if (options.cam_root_clearance_mm > 0.0) rear = drive::truncated_below(rear, options.cam_root_clearance_mm);
+  if (options.gear_root_clearance_mm > 0.0) front = drive::truncated_above(front, -options.gear_root_clearance_mm);
+  part.lower = {std::move(rear), 0.0};
+  part.upper = {std::move(front), tooth_length_mm(d, options)};
   add_bound_faces(part, part.lower, false, ToothEnd::Rear);
   add_bound_faces(part, part.upper, true, ToothEnd::Front);
   part.closing = {{ClosingKind::InnerCylinder, d.R_f_mm},
@@ -109,6 +121,36 @@ PartFaces oscillating_tooth_faces(const drive::DriveDesign& d, const PartBodyOpt
                   {ClosingKind::SidePlaneStart, part.phi_begin_rad},
                   {ClosingKind::SidePlaneEnd, part.phi_end_rad}};
   return part;
+}
+
+std::vector<core::Diagnostic> check_part_options(const drive::DriveDesign& d, const PartBodyOptions& o) {
+  std::vector<core::Diagnostic> problems;
+  const auto add = [&problems](const char* key, double value, std::string message) {
+    problems.push_back({"", key, 0, 0, fmt::format("{}", value), std::move(message)});
+  };
+  for (const auto& [key, value] : {std::pair{"cam_base_mm", o.cam_base_mm}, std::pair{"gear_base_mm", o.gear_base_mm},
+                                   std::pair{"tooth_body_mm", o.tooth_body_mm}}) {
+    if (!(std::isfinite(value) && value > 0.0)) add(key, value, "must be a finite length > 0 mm");
+  }
+  const double rear_height = wedge_extent(drive::tooth_rear_profile(d), +1.0);
+  const double front_depth = wedge_extent(drive::tooth_front_profile(d), -1.0);
+  const struct {
+    const char* key;
+    double value;
+    double limit;
+    const char* what;
+  } cuts[] = {
+      {"cam_crest_truncation_mm", o.cam_crest_truncation_mm, d.h_mm, "the cam tooth height h"},
+      {"gear_crest_truncation_mm", o.gear_crest_truncation_mm, d.h_mm, "the gear tooth height h"},
+      {"cam_root_clearance_mm", o.cam_root_clearance_mm, rear_height, "the height of the tooth's rear wedge"},
+      {"gear_root_clearance_mm", o.gear_root_clearance_mm, front_depth, "the depth of the tooth's front wedge"},
+  };
+  for (const auto& c : cuts) {
+    if (!(std::isfinite(c.value) && c.value >= 0.0 && c.value < c.limit)) {
+      add(c.key, c.value, fmt::format("must be >= 0 mm and less than {} = {:.6g} mm", c.what, c.limit));
+    }
+  }
+  return problems;
 }
 
 double volume_mm3(const PartFaces& part) {

@@ -103,3 +103,30 @@ TEST(Profile, BreakpointsCoverPeriodicCopies) {
 
 }  // namespace
 }  // namespace helicam::drive
+
+namespace helicam::drive {
+namespace {
+
+TEST(Profile, TruncationMakesLandsAndKeepsTheRest) {
+  const DriveDesign d = test::d2();
+  const AngularProfile cam = cam_profile(d);
+  const AngularProfile cut = truncated_above(cam, d.h_mm - 0.5);
+  ASSERT_EQ(cut.segments.size(), 3u);
+  EXPECT_EQ(cut.segments[1].kind, FlankKind::Land);
+  EXPECT_DOUBLE_EQ(cut.segments[1].pitch_mm_per_rad, 0.0);
+  EXPECT_NEAR(cut.period_rad, cam.period_rad, 0.0);
+  for (double phi = 0.0; phi < core::two_pi; phi += 0.001) {
+    EXPECT_NEAR(cut.z_at(phi), std::min(cam.z_at(phi), d.h_mm - 0.5), 1e-12);
+  }
+  // Land width: the crest loses 0.5 / p_W1 on the working side and 0.5 / p_W2 on the return side.
+  const Pitches p = pitches(d);
+  EXPECT_NEAR(cut.segments[1].phi_end_rad - cut.segments[1].phi_begin_rad, 0.5 / p.W1 + 0.5 / p.W2, 1e-12);
+  const AngularProfile rear = tooth_rear_profile(d);
+  const AngularProfile blunt = truncated_below(rear, 0.05);
+  for (double phi = rear.phi_begin_rad(); phi <= rear.phi_end_rad(); phi += 0.0005) {
+    EXPECT_NEAR(blunt.z_at(phi), std::max(rear.z_at(phi), 0.05), 1e-12);
+  }
+}
+
+}  // namespace
+}  // namespace helicam::drive

@@ -115,3 +115,22 @@ TEST(JobFile, NonUtf8IsRejectedNotCrashed) {
 
 }  // namespace
 }  // namespace helicam::job
+
+namespace helicam::job {
+namespace {
+
+TEST(JobFile, PartsTable) {
+  const Job job = parse_job(kD2 + "[parts]\ngear_crest_truncation_mm = 0.25\ntooth_body_mm = 12\n", "j.toml");
+  EXPECT_DOUBLE_EQ(job.parts.gear_crest_truncation_mm, 0.25);
+  EXPECT_DOUBLE_EQ(job.parts.tooth_body_mm, 12.0);
+  EXPECT_DOUBLE_EQ(job.parts.cam_base_mm, 10.0);
+  const auto ds = rejected(kD2 + "[parts]\ngear_crest_truncation_mm = 7\ncam_bas_mm = 3\n");
+  ASSERT_EQ(ds.size(), 2u);
+  EXPECT_EQ(ds[0].key, "parts.cam_bas_mm");
+  EXPECT_EQ(ds[1].key, "parts.gear_crest_truncation_mm");
+  EXPECT_EQ(ds[1].line, 9);
+  EXPECT_EQ(ds[1].value, "7");
+}
+
+}  // namespace
+}  // namespace helicam::job

@@ -103,3 +103,47 @@ TEST(PartFaces, VolumesInClosedForm) {
 
 }  // namespace
 }  // namespace helicam::surface
+
+namespace helicam::surface {
+namespace {
+
+TEST(PartFaces, TruncatedCrestsAndClearedTipsAddLands) {
+  const drive::DriveDesign d = test::d2();
+  PartBodyOptions o;
+  o.cam_crest_truncation_mm = 0.2;
+  o.gear_crest_truncation_mm = 0.3;
+  o.cam_root_clearance_mm = 0.05;
+  o.gear_root_clearance_mm = 1.0;
+  EXPECT_TRUE(check_part_options(d, o).empty());
+  const PartFaces cam = wave_generator_faces(d, o);
+  EXPECT_EQ(cam.flanks.size(), 3u * d.U);
+  EXPECT_EQ(cam.edges.size(), 3u * d.U);
+  // The land removes a triangle of height t from each crest: area t^2 (1/p_W1 + 1/p_W2) / 2 per crest.
+  const drive::Pitches p = drive::pitches(d);
+  const double ring = 0.5 * (45.0 * 45.0 - 30.0 * 30.0);
+  const double removed = d.U * 0.5 * 0.2 * 0.2 * (1 / p.W1 + 1 / p.W2) * ring;
+  EXPECT_NEAR(volume_mm3(wave_generator_faces(d)) - volume_mm3(cam), removed, 1e-9);
+  const PartFaces tooth = oscillating_tooth_faces(d, o);
+  EXPECT_EQ(tooth.flanks.size(), 6u);
+  int lands = 0;
+  for (const Flank& f : tooth.flanks) lands += f.kind == drive::FlankKind::Land;
+  EXPECT_EQ(lands, 2);
+  EXPECT_EQ(end_face_gear_faces(d, o).flanks.size(), 3u * d.z_E);
+}
+
+TEST(PartFaces, OptionsThatCutThroughTheToothAreRejected) {
+  const drive::DriveDesign d = test::d2();
+  PartBodyOptions o;
+  o.gear_crest_truncation_mm = 6.0;  // the whole tooth height
+  o.cam_root_clearance_mm = 0.4;     // rear wedge is hU/z_E = 0.3 mm high
+  o.cam_base_mm = 0.0;
+  const auto problems = check_part_options(d, o);
+  ASSERT_EQ(problems.size(), 3u);
+  EXPECT_EQ(problems[0].key, "cam_base_mm");
+  EXPECT_EQ(problems[1].key, "gear_crest_truncation_mm");
+  EXPECT_NE(problems[1].message.find("tooth height"), std::string::npos);
+  EXPECT_EQ(problems[2].key, "cam_root_clearance_mm");
+}
+
+}  // namespace
+}  // namespace helicam::surface

@@ -56,6 +56,11 @@ GearHand mating_gear_hand(const DriveDesign& d);
 /// Mirror phi -> -phi: a segment [a, b] becomes [-b, -a] with the opposite pitch.
 AngularProfile mirrored(const AngularProfile& profile);
 
+/// The profile cut flat at z_max: every part above becomes a land (FlankKind::Land, pitch 0) at z_max.
+AngularProfile truncated_above(const AngularProfile& profile, double z_max_mm);
+/// The profile cut flat at z_min from below: every part under z_min becomes a land at z_min.
+AngularProfile truncated_below(const AngularProfile& profile, double z_min_mm);
+
 /// Wave generator face in the cam frame: root z = 0 at phi = 0, working flank up to the crest z = h at
 /// lambda psi_W, return flank down to the next root. Period psi_W.
 AngularProfile cam_profile(const DriveDesign& d);

@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "helicam/drive/drive_design.hpp"
+#include "helicam/surface/part_faces.hpp"
 
 namespace helicam::job {
 
@@ -14,6 +15,7 @@ namespace helicam::job {
 struct Job {
   std::string source;          ///< the file name (or label) the job came from, as diagnostics print it
   drive::DriveDesign design;   ///< the validated design of table [design]
+  surface::PartBodyOptions parts;  ///< table [parts]: body sizes, crest truncations, root clearances (defaults when absent)
 };
 
 /// Parses and validates job text. `source` names it in diagnostics. Throws core::InvalidInput listing every

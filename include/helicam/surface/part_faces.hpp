@@ -73,12 +73,22 @@ struct PartFaces {
   std::vector<ClosingFace> closing;
 };
 
-/// Sizes of the part bodies that the drive design leaves open.
+/// What the drive design leaves open about the real parts: body sizes, and the lands that replace the
+/// theoretical sharp sawtooth where it cannot be made. Zero truncation and clearance keep the theoretical
+/// profile. Job file table [parts]; the keys are the field names.
 struct PartBodyOptions {
-  double cam_base_mm = 10.0;    ///< cam hub thickness below the roots [mm]
-  double gear_base_mm = 10.0;   ///< gear body thickness below the roots (gear frame) [mm]
-  double tooth_body_mm = 10.0;  ///< straight length of the oscillating tooth between its rear and front wedges [mm]
+  double cam_base_mm = 10.0;              ///< cam hub thickness below the roots [mm], > 0
+  double gear_base_mm = 10.0;             ///< gear body thickness below the roots (gear frame) [mm], > 0
+  double tooth_body_mm = 10.0;            ///< straight length of the oscillating tooth between its end wedges [mm], > 0
+  double cam_crest_truncation_mm = 0.0;   ///< cam crests cut flat this far below z = h (tip land) [mm], 0 <= t < h
+  double gear_crest_truncation_mm = 0.0;  ///< gear crests cut flat this far below z = h (tip land) [mm], 0 <= t < h
+  double cam_root_clearance_mm = 0.0;     ///< tooth rear tip cut back this far, clear of the cam root [mm], below the rear wedge height
+  double gear_root_clearance_mm = 0.0;    ///< tooth front tip cut back this far, clear of the gear root [mm], below the front wedge depth
 };
+
+/// Problems of part options for a design (keys are the field names, no file): negative or non-finite
+/// sizes, a truncation or clearance that reaches through the tooth height.
+std::vector<core::Diagnostic> check_part_options(const drive::DriveDesign& d, const PartBodyOptions& options);
 
 PartFaces wave_generator_faces(const drive::DriveDesign& d, const PartBodyOptions& options = {});
 PartFaces end_face_gear_faces(const drive::DriveDesign& d, const PartBodyOptions& options = {});

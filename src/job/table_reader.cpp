@@ -1,0 +1,121 @@
+#include "table_reader.hpp"
+
+#include <algorithm>
+#include <sstream>
+
+#include <fmt/format.h>
+
+namespace helicam::job {
+
+namespace {
+
+std::string joined(const std::vector<std::string>& items, const char* separator, const char* quote = "") {
+  std::string out;
+  for (const auto& item : items) {
+    if (!out.empty()) out += separator;
+    out += quote + item + quote;
+  }
+  return out;
+}
+
+}  // namespace
+
+TableReader::TableReader(const toml::table& table, std::string name, std::string_view text, std::string source)
+    : table_(table), name_(std::move(name)), text_(text), source_(std::move(source)) {}
+
+void TableReader::reject_unknown(const std::vector<std::string>& known) {
+  for (const auto& [key, node] : table_) {
+    if (std::find(known.begin(), known.end(), key.str()) == known.end()) {
+      problem(std::string(key.str()), node,
+              fmt::format("unknown key in [{}]; allowed keys: {}", name_, joined(known, ", ")));
+    }
+  }
+}
+
+std::optional<int> TableReader::integer(const char* key, const char* what) {
+  const toml::node* node = table_.get(key);
+  if (!node) return std::nullopt;
+  const auto v = node->value_exact<int64_t>();
+  if (!v) {
+    problem(key, *node, fmt::format("must be an integer ({})", what));
+  } else if (*v < -1'000'000 || *v > 1'000'000) {
+    problem(key, *node, fmt::format("is out of range: allowed |value| <= 1000000 ({})", what));
+  } else {
+    return static_cast<int>(*v);
+  }
+  failed_.insert(key);
+  return std::nullopt;
+}
+
+std::optional<double> TableReader::number(const char* key, const char* what) {
+  const toml::node* node = table_.get(key);
+  if (!node) return std::nullopt;
+  if (!node->is_number()) {
+    problem(key, *node, fmt::format("must be a number ({})", what));
+    failed_.insert(key);
+    return std::nullopt;
+  }
+  return node->value<double>();
+}
+
+std::optional<std::string> TableReader::choice(const char* key, const std::vector<std::string>& allowed) {
+  const toml::node* node = table_.get(key);
+  if (!node) return std::nullopt;
+  const auto text = node->value_exact<std::string>();
+  if (text && std::find(allowed.begin(), allowed.end(), *text) != allowed.end()) return text;
+  problem(key, *node, fmt::format("must be one of the strings {}", joined(allowed, ", ", "\"")));
+  failed_.insert(key);
+  return std::nullopt;
+}
+
+core::Diagnostic TableReader::locate(core::Diagnostic d) const {
+  d.file = source_;
+  if (const toml::node* node = table_.get(d.key)) {
+    d.line = static_cast<int>(node->source().begin.line);
+    d.column = static_cast<int>(node->source().begin.column);
+    d.value = as_written(*node);
+  } else {
+    d.line = static_cast<int>(table_.source().begin.line);
+  }
+  d.key = name_ + "." + d.key;
+  return d;
+}
+
+void TableReader::add_located(const std::vector<core::Diagnostic>& problems) {
+  for (const auto& p : problems) {
+    if (!failed(p.key)) problems_.push_back(locate(p));
+  }
+}
+
+void TableReader::problem(const std::string& key, const toml::node& node, std::string message) {
+  core::Diagnostic d;
+  d.file = source_;
+  d.key = name_ + "." + key;
+  d.line = static_cast<int>(node.source().begin.line);
+  d.column = static_cast<int>(node.source().begin.column);
+  d.value = as_written(node);
+  d.message = std::move(message);
+  problems_.push_back(std::move(d));
+}
+
+std::string TableReader::as_written(const toml::node& node) const {
+  // The value's text in the file for single-line values, else its TOML form.
+  const toml::source_region& where = node.source();
+  if (where.begin.line == where.end.line && where.end.column > where.begin.column) {
+    std::size_t start = 0;
+    for (toml::source_index line = 1; line < where.begin.line && start != std::string_view::npos; ++line) {
+      start = text_.find('\n', start);
+      if (start != std::string_view::npos) ++start;
+    }
+    if (start != std::string_view::npos) {
+      const std::string_view line_text = text_.substr(start, text_.find('\n', start) - start);
+      const std::size_t from = where.begin.column - 1;
+      if (from < line_text.size()) return std::string(line_text.substr(from, where.end.column - where.begin.column));
+    }
+  }
+  std::ostringstream out;
+  node.visit([&out](const auto& v) { out << v; });
+  return out.str();
+}
+
+}  // namespace helicam::job

@@ -10,6 +10,7 @@
 #include <STEPControl_Reader.hxx>
 #include <STEPControl_Writer.hxx>
 #include <StepBasic_Product.hxx>
+#include <StepData_StepModel.hxx>
 #include <TCollection_HAsciiString.hxx>
 #include <TopExp_Explorer.hxx>
 #include <TopoDS.hxx>
@@ -47,11 +48,19 @@ void write_step(const PartSolid& solid, const std::filesystem::path& path, const
   STEPControl_Controller::Init();
   set_static(path, "write.step.schema", "AP214IS");
   set_static(path, "write.step.unit", "MM");
-  set_static(path, "write.step.product.name", name.c_str());
 
   STEPControl_Writer writer;
   if (writer.Transfer(solid.impl().shape, STEPControl_AsIs) != IFSelect_RetDone) {
     throw core::IoError(fmt::format("{}: the STEP translator could not transfer the solid '{}'", path.string(), name));
+  }
+  // OCCT numbers the products it makes ("name 1", "name 2", ...); give the product exactly the part's name.
+  const Handle(Interface_InterfaceModel) model = writer.Model();
+  const Handle(TCollection_HAsciiString) product_name = new TCollection_HAsciiString(name.c_str());
+  for (int i = 1; i <= model->NbEntities(); ++i) {
+    const Handle(StepBasic_Product) product = Handle(StepBasic_Product)::DownCast(model->Value(i));
+    if (product.IsNull()) continue;
+    product->SetId(product_name);
+    product->SetName(product_name);
   }
   APIHeaderSection_MakeHeader header(writer.Model());
   header.SetName(new TCollection_HAsciiString(name.c_str()));

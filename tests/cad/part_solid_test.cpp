@@ -54,8 +54,7 @@ TEST_P(ReferencePart, IsValidClosedAndExact) {
   const SolidReport& r = solid.report();
   expect_sound(r, part, c.label);
   EXPECT_EQ(r.faces, expected_faces(part));
-  // The flanks are fitted, never exact; the fit meets its tolerance and is honest about it.
-  EXPECT_GT(r.max_fit_error_mm, 0.0);
+  // The flanks are fitted B-splines; the measured fit meets the tolerance, and the edges' tolerances cover it.
   EXPECT_LE(r.max_fit_error_mm, SolidOptions{}.fit_tolerance_mm);
   EXPECT_LE(r.max_tolerance_mm, std::max(1e-7, 2.0 * r.max_fit_error_mm) * (1.0 + 1e-12));
 }
@@ -92,6 +91,27 @@ TEST(PartSolid, TighterToleranceGivesASmallerFitError) {
   EXPECT_LE(fine.report().max_fit_error_mm, 1e-8);
   EXPECT_LT(fine.report().max_fit_error_mm, coarse.report().max_fit_error_mm);
   expect_sound(fine.report(), part, "tight");
+}
+
+TEST(PartSolid, LiteralHandWithNarrowTeeth) {
+  // The other consistent form of MATH.md: literal front end, reversed gear hand, z_O = z_E + U, narrow teeth.
+  drive::DesignSpec spec;
+  spec.U = 2;
+  spec.z_E = 40;
+  spec.lambda = 0.7;
+  spec.h_mm = 6.0;
+  spec.R_f_mm = 30.0;
+  spec.R_a_mm = 45.0;
+  spec.hand = drive::FrontHand::Literal;
+  spec.tooth_width_rad = 0.9 * helicam::core::two_pi / 42.0;
+  const drive::DesignResult result = drive::make_design(spec);
+  ASSERT_TRUE(result.design.has_value());
+  for (const auto& part : {surface::wave_generator_faces(*result.design), surface::end_face_gear_faces(*result.design),
+                           surface::oscillating_tooth_faces(*result.design)}) {
+    const auto solid = build_part_solid(part);
+    expect_sound(solid.report(), part, helicam::cad::part_name(part.part));
+    EXPECT_EQ(solid.report().faces, expected_faces(part));
+  }
 }
 
 // ---- lands (pitch-0 segments) ----

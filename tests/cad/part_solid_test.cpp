@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -178,6 +179,26 @@ TEST(PartSolid, SectorWithTruncatedTipAndPlaneBottom) {
   const auto solid = build_part_solid(part);
   expect_sound(solid.report(), part, "truncated sector");
   EXPECT_EQ(solid.report().faces, 3 + 1 + 2 + 2);
+}
+
+TEST(PartSolid, D2PartsWithTruncatedCrestsAndTipClearances) {
+  // Lands from the part options of surface::PartBodyOptions: flat crests on cam and gear, cut-back tooth tips.
+  const auto d = test::d2();
+  surface::PartBodyOptions options;
+  options.cam_crest_truncation_mm = 0.5;
+  options.gear_crest_truncation_mm = 0.8;
+  options.cam_root_clearance_mm = 0.2;
+  options.gear_root_clearance_mm = 0.6;
+  ASSERT_TRUE(surface::check_part_options(d, options).empty());
+  for (const auto& part : {surface::wave_generator_faces(d, options), surface::end_face_gear_faces(d, options),
+                           surface::oscillating_tooth_faces(d, options)}) {
+    const auto lands = std::count_if(part.flanks.begin(), part.flanks.end(),
+                                     [](const surface::Flank& f) { return f.surface.pitch_mm_per_rad == 0.0; });
+    EXPECT_GT(lands, 0) << helicam::cad::part_name(part.part);
+    const auto solid = build_part_solid(part);
+    expect_sound(solid.report(), part, helicam::cad::part_name(part.part) + " with lands");
+    EXPECT_EQ(solid.report().faces, expected_faces(part));
+  }
 }
 
 // ---- bad input ----

@@ -9,6 +9,7 @@
 #include <string>
 #include <unordered_map>
 
+#include <Eigen/Geometry>
 #include <fmt/format.h>
 
 #include "helicam/core/atomic_file.hpp"
@@ -80,7 +81,10 @@ void write_stl(const TriMesh& mesh, const std::filesystem::path& path, std::stri
       }
     }
     Eigen::Vector3f v[3];
-    for (int k = 0; k < 3; ++k) v[k] = mesh.vertices[t[k]].cast<float>();
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d& x = mesh.vertices[t[k]];
+      v[k] = {static_cast<float>(x.x()), static_cast<float>(x.y()), static_cast<float>(x.z())};
+    }
     Eigen::Vector3f normal = (v[1] - v[0]).cross(v[2] - v[0]);
     const float len = normal.norm();
     normal = len > 0.0f ? Eigen::Vector3f(normal / len) : Eigen::Vector3f::Zero();

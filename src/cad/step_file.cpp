@@ -64,6 +64,7 @@ void write_step(const PartSolid& solid, const std::filesystem::path& path, const
   }
   APIHeaderSection_MakeHeader header(writer.Model());
   header.SetName(new TCollection_HAsciiString(name.c_str()));
+  header.SetDescriptionValue(1, new TCollection_HAsciiString(("helicam part " + name).c_str()));
   header.SetOriginatingSystem(new TCollection_HAsciiString("helicam"));
   if (writer.Write(file.temp_path().c_str()) != IFSelect_RetDone) {
     throw core::IoError(fmt::format("{}: the STEP translator could not write the file", path.string()));

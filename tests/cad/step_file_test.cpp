@@ -81,6 +81,7 @@ TEST_P(StepRoundTrip, OcctAndFreeCadReadTheSameSolid) {
   EXPECT_NE(text.find("AUTOMOTIVE_DESIGN"), std::string::npos) << "not AP214";
   EXPECT_NE(text.find("SI_UNIT(.MILLI.,.METRE.)"), std::string::npos) << "not millimetres";
   EXPECT_NE(text.find("PRODUCT('" + std::string(c.name) + "'"), std::string::npos) << "product not named";
+  EXPECT_NE(text.find("FILE_DESCRIPTION(('helicam part " + std::string(c.name) + "')"), std::string::npos);
   EXPECT_NE(text.find("B_SPLINE_SURFACE_WITH_KNOTS"), std::string::npos);
   EXPECT_NE(text.find("CYLINDRICAL_SURFACE"), std::string::npos);
 

@@ -312,7 +312,8 @@ TessellationResult tessellate(const PartFaces& part, const TessellationOptions& 
 
   const double target = options.target_fraction * options.chord_tolerance_mm;
   const double ratio = std::clamp(1.0 - target / part.r_outer_mm, -1.0, 1.0);
-  const double a_cyl = std::min(2.0 * std::acos(ratio), core::pi / 8.0);  // <= 22.5 deg keeps the sides convex
+  // The cylinders' step; at most 22.5 deg, so that a coarse tolerance still gives a recognisable ring.
+  const double a_cyl = std::min(2.0 * std::acos(ratio), core::pi / 8.0);
 
   Bound upper = upper0;
   Bound lower = lower0;
@@ -430,7 +431,9 @@ TessellationResult tessellate(const PartFaces& part, const TessellationOptions& 
         switch (face.kind) {
           case FaceKind::InnerCylinder:
           case FaceKind::OuterCylinder: {
-            const double psi = std::clamp(std::atan2(q.y(), q.x()) + core::two_pi * std::round((g.phis[j] - std::atan2(q.y(), q.x())) / core::two_pi),
+            // The sample's angle, unwrapped next to its interval.
+            const double polar = std::atan2(q.y(), q.x());
+            const double psi = std::clamp(polar + core::two_pi * std::round((g.phis[j] - polar) / core::two_pi),
                                           g.phis[j], g.phis[j + 1]);
             const double radius = face.kind == FaceKind::InnerCylinder ? part.r_inner_mm : part.r_outer_mm;
             d = cylinder_distance(q, radius, bound_z(lower, g.lower_flank, j, psi), bound_z(upper, g.upper_flank, j, psi));

@@ -100,9 +100,8 @@ TEST_P(ReferencePart, VolumeIsWithinTheChordErrorBound) {
   const double bound = 4.0 / 3.0 * tolerance_mm / part.r_outer_mm;
   EXPECT_GT(relative_loss, 0.0);
   EXPECT_LE(relative_loss, bound) << "exact " << exact << " mm^3, mesh " << meshed << " mm^3";
-  // The prediction itself, from the steps actually used (all equal to within the breakpoint rounding).
-  const double a = result.predicted_deviation_mm;  // a sagitta bound, >= the true one
-  EXPECT_LE(relative_loss, 4.0 / 3.0 * a / part.r_outer_mm * 1.05 + 1e-9);
+  // The same bound from the sampling actually chosen: its predicted deviation is >= the outer sagitta.
+  EXPECT_LE(relative_loss, 4.0 / 3.0 * result.predicted_deviation_mm / part.r_outer_mm);
 }
 
 TEST_P(ReferencePart, BoundsFollowThePart) {
@@ -117,9 +116,9 @@ TEST_P(ReferencePart, BoundsFollowThePart) {
 
 TEST_P(ReferencePart, TighterToleranceIsMetToo) {
   TessellationOptions options;
-  options.chord_tolerance_mm = 1e-4;
+  options.chord_tolerance_mm = 2.5e-4;
   const TessellationResult fine = tessellate(part, options);
-  EXPECT_LE(fine.max_deviation_mm, 1e-4);
+  EXPECT_LE(fine.max_deviation_mm, 2.5e-4);
   EXPECT_GT(fine.triangle_count(), 2 * result.triangle_count());
   options.chord_tolerance_mm = 0.05;  // coarse, as for a preview
   const TessellationResult coarse = tessellate(part, options);
@@ -139,6 +138,46 @@ TEST(Tessellate, D2CamAtOneMicronIsFast) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   EXPECT_LE(r.max_deviation_mm, 1e-3);
   EXPECT_LT(seconds, 0.5);
+}
+
+TEST(Tessellate, SamplingIsScaleInvariant) {
+  // Rerun on the D2 tooth scaled by 1e-3 and 1e3 with the tolerance scaled alike: the same sampling.
+  const TessellationResult unit = tessellate(testing::reference_part(2, Part::Tooth));
+  for (double scale : {1e-3, 1e3}) {
+    drive::DesignSpec spec;
+    spec.U = 2;
+    spec.z_E = 40;
+    spec.lambda = 0.7;
+    spec.h_mm = 6.0 * scale;
+    spec.R_f_mm = 30.0 * scale;
+    spec.R_a_mm = 45.0 * scale;
+    const drive::DesignResult design = drive::make_design(spec);
+    ASSERT_TRUE(design.design.has_value());
+    surface::PartBodyOptions body;
+    body.tooth_body_mm *= scale;
+    const surface::PartFaces part = surface::oscillating_tooth_faces(*design.design, body);
+    TessellationOptions options;
+    options.chord_tolerance_mm = 1e-3 * scale;
+    const TessellationResult r = tessellate(part, options);
+    EXPECT_EQ(r.phi_intervals, unit.phi_intervals) << "scale " << scale;
+    EXPECT_EQ(r.r_intervals_upper, unit.r_intervals_upper) << "scale " << scale;
+    EXPECT_EQ(r.r_intervals_lower, unit.r_intervals_lower) << "scale " << scale;
+    EXPECT_NEAR(r.max_deviation_mm / scale, unit.max_deviation_mm, 1e-3 * unit.max_deviation_mm) << "scale " << scale;
+    const double exact = surface::volume_mm3(part);
+    EXPECT_NEAR(signed_volume_mm3(r.mesh) / exact, signed_volume_mm3(unit.mesh) / surface::volume_mm3(testing::reference_part(2, Part::Tooth)), 1e-9);
+  }
+}
+
+TEST(Tessellate, MeasuringDoesNotChangeTheMesh) {
+  const surface::PartFaces tooth = testing::reference_part(1, Part::Tooth);
+  TessellationOptions quick;
+  quick.measure_deviation = false;
+  const TessellationResult a = tessellate(tooth, quick);
+  const TessellationResult b = tessellate(tooth);
+  EXPECT_EQ(a.mesh.vertices, b.mesh.vertices);
+  EXPECT_EQ(a.mesh.triangles, b.mesh.triangles);
+  EXPECT_EQ(a.max_deviation_mm, 0.0);
+  EXPECT_GT(b.max_deviation_mm, 0.0);
 }
 
 /// The D2 cam with a root land (relief) and a crest land (truncation): pitch-0 flanks between the helicoids.

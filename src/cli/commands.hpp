@@ -5,6 +5,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "helicam/job/cad_export.hpp"
+
 namespace helicam::cli {
 
 struct DesignOptions {
@@ -16,5 +18,16 @@ struct DesignOptions {
 CLI::App* add_design_command(CLI::App& app, DesignOptions& options);
 /// Runs it; output on stdout. Throws core::InvalidInput / core::IoError.
 int run_design(const DesignOptions& options);
+
+struct CadOptions {
+  std::string job_file;                 ///< the job whose parts are built
+  std::string out_dir;                  ///< where the STEP and STL files go
+  job::CadExportOptions export_options; ///< mesh and fit tolerances
+};
+
+/// Registers `helicam cad`.
+CLI::App* add_cad_command(CLI::App& app, CadOptions& options);
+/// Runs it: files in the output directory, the table on stdout, notes as warnings on stderr.
+int run_cad(const CadOptions& options);
 
 }  // namespace helicam::cli

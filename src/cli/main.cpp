@@ -27,6 +27,8 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string(HELICAM_VERSION));
   helicam::cli::DesignOptions design;
   CLI::App* design_cmd = helicam::cli::add_design_command(app, design);
+  helicam::cli::CadOptions cad;
+  CLI::App* cad_cmd = helicam::cli::add_cad_command(app, cad);
 
   try {
     app.parse(argc, argv);
@@ -43,6 +45,7 @@ int main(int argc, char** argv) {
 
   try {
     if (design_cmd->parsed()) return helicam::cli::run_design(design);
+    if (cad_cmd->parsed()) return helicam::cli::run_cad(cad);
   } catch (const helicam::core::InvalidInput& e) {
     for (const auto& d : e.diagnostics()) spdlog::error("{}", helicam::core::format(d));
     return kExitInvalidInput;

@@ -1,0 +1,135 @@
+#include "helicam/job/cad_export.hpp"
+
+#include <cmath>
+#include <system_error>
+
+#include <fmt/format.h>
+
+#include "helicam/cad/part_solid.hpp"
+#include "helicam/cad/step_file.hpp"
+#include "helicam/core/error.hpp"
+#include "helicam/core/units.hpp"
+#include "helicam/mesh/mesh_check.hpp"
+#include "helicam/mesh/stl.hpp"
+#include "helicam/mesh/tessellate.hpp"
+
+namespace helicam::job {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+/// A hidden folder inside the output directory where a run's files are made; removed unless published.
+class Staging {
+ public:
+  explicit Staging(const fs::path& out_dir) : out_(out_dir) {
+    std::error_code ec;
+    fs::create_directories(out_, ec);
+    if (ec || !fs::is_directory(out_)) fail(ec ? ec.message() : "not a directory");
+    for (int attempt = 0;; ++attempt) {
+      dir_ = out_ / fmt::format(".helicam-staging-{}", attempt);
+      if (fs::create_directory(dir_, ec)) break;
+      if (ec || attempt > 1000) fail(ec ? ec.message() : "no free staging name");
+    }
+  }
+  Staging(const Staging&) = delete;
+  Staging& operator=(const Staging&) = delete;
+  ~Staging() {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+  fs::path file(const std::string& name) const { return dir_ / name; }
+  /// Moves every staged file into the output directory (each rename atomic).
+  void publish() {
+    for (const auto& entry : fs::directory_iterator(dir_)) {
+      fs::rename(entry.path(), out_ / entry.path().filename());
+    }
+  }
+
+ private:
+  [[noreturn]] void fail(const std::string& why) const {
+    throw core::InvalidInput(
+        {{"", "--out", 0, 0, out_.string(), fmt::format("cannot create or write the output directory: {}", why)}});
+  }
+  fs::path out_;
+  fs::path dir_;
+};
+
+void check_options(const CadExportOptions& o) {
+  std::vector<core::Diagnostic> problems;
+  if (!(std::isfinite(o.mesh_tolerance_mm) && o.mesh_tolerance_mm > 0.0)) {
+    problems.push_back({"", "--mesh-tolerance", 0, 0, fmt::format("{}", o.mesh_tolerance_mm), "must be a length > 0 mm"});
+  }
+  if (!(std::isfinite(o.fit_tolerance_mm) && o.fit_tolerance_mm > 0.0)) {
+    problems.push_back({"", "--fit-tolerance", 0, 0, fmt::format("{}", o.fit_tolerance_mm), "must be a length > 0 mm"});
+  }
+  if (!problems.empty()) throw core::InvalidInput(std::move(problems));
+}
+
+/// The sharp roots of the theoretical profile cannot be cut by a ball end mill; say what is left there.
+std::vector<std::string> manufacturability_notes(const Job& job) {
+  const drive::DriveDesign& d = job.design;
+  const drive::FlankAngles a = drive::flank_angles(d, d.R_f_mm);
+  std::vector<std::string> notes;
+  const double gear_angle = a.alpha1 + a.alpha2;
+  const double gear_factor = 1.0 / std::sin(0.5 * gear_angle) - 1.0;
+  if (job.parts.gear_root_clearance_mm == 0.0) {
+    notes.push_back(fmt::format(
+        "end face gear: the root is a sharp V of {:.2f} deg at R_f; a ball of radius R leaves about {:.3f} R of "
+        "material there (R (1/sin(V/2) - 1)), and with [parts] gear_root_clearance_mm = 0 the tooth's front tip "
+        "reaches it: set gear_root_clearance_mm to at least that residual for the ball that cuts the root",
+        core::rad_to_deg(gear_angle), gear_factor));
+  }
+  const double cam_factor = 1.0 / std::cos(0.5 * (a.theta1 + a.theta2)) - 1.0;
+  if (job.parts.cam_root_clearance_mm == 0.0) {
+    notes.push_back(fmt::format(
+        "wave generator: the root leaves about {:.5f} R of material for a ball of radius R (R (sec Theta - 1)); with "
+        "[parts] cam_root_clearance_mm = 0 the tooth's rear tip reaches it",
+        cam_factor));
+  }
+  return notes;
+}
+
+}  // namespace
+
+CadExport export_parts(const Job& job, const fs::path& out_dir, const CadExportOptions& options) {
+  check_options(options);
+  Staging staging(out_dir);
+  const surface::PartFaces parts[] = {surface::wave_generator_faces(job.design, job.parts),
+                                      surface::end_face_gear_faces(job.design, job.parts),
+                                      surface::oscillating_tooth_faces(job.design, job.parts)};
+  CadExport result;
+  cad::SolidOptions solid_options;
+  solid_options.fit_tolerance_mm = options.fit_tolerance_mm;
+  mesh::TessellationOptions mesh_options;
+  mesh_options.chord_tolerance_mm = options.mesh_tolerance_mm;
+  for (const surface::PartFaces& part : parts) {
+    PartExport row;
+    row.name = cad::part_name(part.part);
+    row.exact_volume_mm3 = surface::volume_mm3(part);
+    const cad::PartSolid solid = cad::build_part_solid(part, solid_options);
+    const cad::SolidReport& report = solid.report();
+    row.faces = report.faces;
+    row.volume_mm3 = report.volume_mm3;
+    row.area_mm2 = report.area_mm2;
+    row.solid_valid = report.valid && report.closed;
+    row.fit_error_mm = report.max_fit_error_mm;
+    cad::write_step(solid, staging.file(row.name + ".step"), row.name);
+
+    const mesh::TessellationResult tess = mesh::tessellate(part, mesh_options);
+    row.triangles = tess.triangle_count();
+    row.mesh_deviation_mm = tess.max_deviation_mm;
+    mesh::MeshCheckOptions check_options;
+    check_options.self_intersections = false;  // the tessellation is a graph over (r, phi): it cannot self-cross
+    row.mesh_watertight = mesh::check_mesh(tess.mesh, check_options).ok();
+    mesh::write_stl(tess.mesh, staging.file(row.name + ".stl"), row.name);
+    row.step_file = out_dir / (row.name + ".step");
+    row.stl_file = out_dir / (row.name + ".stl");
+    result.parts.push_back(std::move(row));
+  }
+  result.notes = manufacturability_notes(job);
+  staging.publish();
+  return result;
+}
+
+}  // namespace helicam::job

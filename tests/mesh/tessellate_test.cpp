@@ -1,6 +1,7 @@
 #include "helicam/mesh/tessellate.hpp"
 
 #include <chrono>
+#include <map>
 #include <random>
 #include <set>
 
@@ -28,10 +29,19 @@ class ReferencePart : public ::testing::TestWithParam<Case> {
  protected:
   static constexpr double tolerance_mm = 1e-3;
   void SetUp() override {
-    part = testing::reference_part(GetParam().design, GetParam().part);
-    TessellationOptions options;
-    options.chord_tolerance_mm = tolerance_mm;
-    result = tessellate(part, options);
+    // One tessellation per part for all the tests of the suite.
+    static std::map<std::pair<int, Part>, std::pair<surface::PartFaces, TessellationResult>> cache;
+    const auto key = std::pair{GetParam().design, GetParam().part};
+    auto it = cache.find(key);
+    if (it == cache.end()) {
+      surface::PartFaces faces = testing::reference_part(GetParam().design, GetParam().part);
+      TessellationOptions options;
+      options.chord_tolerance_mm = tolerance_mm;
+      TessellationResult r = tessellate(faces, options);
+      it = cache.emplace(key, std::pair{std::move(faces), std::move(r)}).first;
+    }
+    part = it->second.first;
+    result = it->second.second;
   }
   surface::PartFaces part;
   TessellationResult result;

@@ -304,9 +304,9 @@ TessellationResult tessellate(const PartFaces& part, const TessellationOptions& 
     invalid("part.phi_end_rad", fmt::format("{} .. {} rad", part.phi_begin_rad, part.phi_end_rad),
             part.full_turn ? "a full-turn part must span exactly 2 pi" : "the angular extent must be in (0, 2 pi]");
   }
-  const Bound lower0 = collect_bound(part, part.lower, -1, "part.lower");
-  const Bound upper0 = collect_bound(part, part.upper, +1, "part.upper");
-  if (upper0.flanks.size() + lower0.flanks.size() != part.flanks.size()) {
+  Bound lower = collect_bound(part, part.lower, -1, "part.lower");
+  Bound upper = collect_bound(part, part.upper, +1, "part.upper");
+  if (upper.flanks.size() + lower.flanks.size() != part.flanks.size()) {
     invalid("part.flanks", fmt::format("{}", part.flanks.size()), "every flank must have outward = +1 (upper) or -1 (lower)");
   }
 
@@ -315,8 +315,6 @@ TessellationResult tessellate(const PartFaces& part, const TessellationOptions& 
   // The cylinders' step; at most 22.5 deg, so that a coarse tolerance still gives a recognisable ring.
   const double a_cyl = std::min(2.0 * std::acos(ratio), core::pi / 8.0);
 
-  Bound upper = upper0;
-  Bound lower = lower0;
   for (Bound* b : {&upper, &lower}) {
     b->r_intervals = b->plane ? 1 : best_r_intervals(part, *b, a_cyl, target);
     b->dr_mm = (part.r_outer_mm - part.r_inner_mm) / b->r_intervals;

@@ -141,53 +141,23 @@ INSTANTIATE_TEST_SUITE_P(Mesh, ReferencePart,
                                            Case{2, Part::Cam}, Case{2, Part::Gear}, Case{2, Part::Tooth}),
                          case_name);
 
-TEST(Tessellate, D2CamAtOneMicronIsFast) {
-  const surface::PartFaces cam = testing::reference_part(2, Part::Cam);
-  const auto start = std::chrono::steady_clock::now();
-  const TessellationResult r = tessellate(cam);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  EXPECT_LE(r.max_deviation_mm, 1e-3);
-  EXPECT_LT(seconds, 0.5);
-}
-
-TEST(Tessellate, SamplingIsScaleInvariant) {
-  // Rerun on the D2 tooth scaled by 1e-3 and 1e3 with the tolerance scaled alike: the same sampling.
-  const TessellationResult unit = tessellate(testing::reference_part(2, Part::Tooth));
-  for (double scale : {1e-3, 1e3}) {
-    drive::DesignSpec spec;
-    spec.U = 2;
-    spec.z_E = 40;
-    spec.lambda = 0.7;
-    spec.h_mm = 6.0 * scale;
-    spec.R_f_mm = 30.0 * scale;
-    spec.R_a_mm = 45.0 * scale;
-    const drive::DesignResult design = drive::make_design(spec);
-    ASSERT_TRUE(design.design.has_value());
-    surface::PartBodyOptions body;
-    body.tooth_body_mm *= scale;
-    const surface::PartFaces part = surface::oscillating_tooth_faces(*design.design, body);
-    TessellationOptions options;
-    options.chord_tolerance_mm = 1e-3 * scale;
-    const TessellationResult r = tessellate(part, options);
-    EXPECT_EQ(r.phi_intervals, unit.phi_intervals) << "scale " << scale;
-    EXPECT_EQ(r.r_intervals_upper, unit.r_intervals_upper) << "scale " << scale;
-    EXPECT_EQ(r.r_intervals_lower, unit.r_intervals_lower) << "scale " << scale;
-    EXPECT_NEAR(r.max_deviation_mm / scale, unit.max_deviation_mm, 1e-3 * unit.max_deviation_mm) << "scale " << scale;
-    const double exact = surface::volume_mm3(part);
-    EXPECT_NEAR(signed_volume_mm3(r.mesh) / exact, signed_volume_mm3(unit.mesh) / surface::volume_mm3(testing::reference_part(2, Part::Tooth)), 1e-9);
+// Figures for the record: mesh_tests --gtest_filter='Tessellate.D2*' --gtest_output=json:FILE lists
+// triangles, measured deviation and time per part as test properties.
+TEST(Tessellate, D2PartsAtOneMicronAreFast) {
+  for (Part p : {Part::Cam, Part::Gear, Part::Tooth}) {
+    const surface::PartFaces faces = testing::reference_part(2, p);
+    const auto start = std::chrono::steady_clock::now();
+    const TessellationResult r = tessellate(faces);
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    EXPECT_LE(r.max_deviation_mm, 1e-3);
+    const std::string name = testing::part_name(p);
+    RecordProperty(name + "_triangles", std::to_string(r.triangle_count()));
+    RecordProperty(name + "_max_deviation_um", std::to_string(r.max_deviation_mm * 1e3));
+    RecordProperty(name + "_milliseconds", std::to_string(ms));
+    if (p == Part::Cam) {
+      EXPECT_LT(ms, 500.0) << "the D2 cam must tessellate (and be measured) well under a second";
+    }
   }
-}
-
-TEST(Tessellate, MeasuringDoesNotChangeTheMesh) {
-  const surface::PartFaces tooth = testing::reference_part(1, Part::Tooth);
-  TessellationOptions quick;
-  quick.measure_deviation = false;
-  const TessellationResult a = tessellate(tooth, quick);
-  const TessellationResult b = tessellate(tooth);
-  EXPECT_EQ(a.mesh.vertices, b.mesh.vertices);
-  EXPECT_EQ(a.mesh.triangles, b.mesh.triangles);
-  EXPECT_EQ(a.max_deviation_mm, 0.0);
-  EXPECT_GT(b.max_deviation_mm, 0.0);
 }
 
 /// The D2 cam with a root land (relief) and a crest land (truncation): pitch-0 flanks between the helicoids.

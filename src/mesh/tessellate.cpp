@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <cstdint>
 #include <map>
 #include <string>
+#include <unordered_set>
 #include <utility>
 
 #include <fmt/format.h>
@@ -278,6 +280,21 @@ struct Builder {
   }
 };
 
+/// An edge (vertex indices, smaller first) of a triangle on a flank.
+struct FlankEdge {
+  int a, b, flank;
+  bool operator==(const FlankEdge&) const = default;
+};
+
+struct FlankEdgeHash {
+  std::size_t operator()(const FlankEdge& e) const {
+    std::uint64_t h = static_cast<std::uint32_t>(e.a);
+    h = h * 0x9E3779B97F4A7C15ull ^ static_cast<std::uint32_t>(e.b);
+    h = h * 0x9E3779B97F4A7C15ull ^ static_cast<std::uint32_t>(e.flank);
+    return static_cast<std::size_t>(h ^ (h >> 31));
+  }
+};
+
 /// Distance of q to the bounded cylinder r = radius, lower(psi) <= z <= upper(psi) [mm].
 double cylinder_distance(const Eigen::Vector3d& q, double radius, double z_low, double z_up) {
   const double rho = std::hypot(q.x(), q.y());
@@ -406,6 +423,8 @@ TessellationResult tessellate(const PartFaces& part, const TessellationOptions& 
   const auto bound_z = [&](const Bound& b, const std::vector<int>& flank_of, int j, double psi) {
     return b.plane ? b.z_plane_mm : part.flanks[flank_of[j]].surface.z_at(psi);
   };
+  std::unordered_set<FlankEdge, FlankEdgeHash> measured_edges;
+  measured_edges.reserve(out.mesh.triangles.size() * 2);
   for (std::size_t t = 0; t < out.mesh.triangles.size(); ++t) {
     const auto& tri = out.mesh.triangles[t];
     const Eigen::Vector3d& p0 = out.mesh.vertices[tri[0]];
@@ -422,7 +441,13 @@ TessellationResult tessellate(const PartFaces& part, const TessellationOptions& 
       const double a0 = g.phis[j], a1 = g.phis[j + 1], pad = a1 - a0;
       local.domain.phi_min_rad = std::max(local.domain.phi_min_rad, a0 - pad);
       local.domain.phi_max_rad = std::min(local.domain.phi_max_rad, a1 + pad);
-      for (const auto& q : samples) worst = std::max(worst, local.closest_point(q).distance_mm);
+      worst = local.closest_point(samples[0]).distance_mm;
+      // An edge two triangles of the same flank share is measured once against that flank.
+      for (int e = 0; e < 3; ++e) {
+        const int u = tri[e], v = tri[(e + 1) % 3];
+        if (!measured_edges.insert({std::min(u, v), std::max(u, v), face.flank}).second) continue;
+        worst = std::max(worst, local.closest_point(samples[1 + e]).distance_mm);
+      }
     } else {
       for (const auto& q : samples) {
         double d = 0.0;

@@ -50,7 +50,9 @@ struct TessellationResult {
   std::size_t triangle_count() const { return mesh.triangles.size(); }
 };
 
-/// Tessellates a closed part. Throws core::InvalidInput when the part is not a closed region the mesh
+/// Tessellates a closed part. The faces come from the region the part describes: its flanks (or planes) for
+/// the axial bounds, the cylinders r_inner and r_outer, and the radial sides when it is not a full turn;
+/// PartFaces::closing and PartFaces::edges are not consulted. Throws core::InvalidInput when the part is not a closed region the mesh
 /// can follow (empty radial band or angular extent, flanks that do not cover a profile bound, upper <= lower
 /// somewhere) or the options are out of range.
 TessellationResult tessellate(const surface::PartFaces& part, const TessellationOptions& options = {});

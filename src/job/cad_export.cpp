@@ -73,11 +73,12 @@ std::vector<std::string> manufacturability_notes(const Job& job) {
   std::vector<std::string> notes;
   const double gear_angle = a.alpha1 + a.alpha2;
   const double gear_factor = 1.0 / std::sin(0.5 * gear_angle) - 1.0;
-  if (job.parts.gear_root_clearance_mm == 0.0) {
+  if (job.parts.gear_root_clearance_mm == 0.0 && job.parts.tooth_tip_radius_mm == 0.0) {
     notes.push_back(fmt::format(
         "end face gear: the root is a sharp V of {:.2f} deg at R_f; a ball of radius R leaves about {:.3f} R of "
         "material there (R (1/sin(V/2) - 1)), and with [parts] gear_root_clearance_mm = 0 the tooth's front tip "
-        "reaches it: set gear_root_clearance_mm to at least that residual for the ball that cuts the root",
+        "reaches it: set [parts] tooth_tip_radius_mm to at least the radius of the ball that cuts the root, or "
+        "gear_root_clearance_mm to at least its residual",
         core::rad_to_deg(gear_angle), gear_factor));
   }
   const double cam_factor = 1.0 / std::cos(0.5 * (a.theta1 + a.theta2)) - 1.0;

@@ -50,7 +50,8 @@ surface::PartBodyOptions read_parts(TableReader& t) {
                       {"cam_crest_truncation_mm", &o.cam_crest_truncation_mm},
                       {"gear_crest_truncation_mm", &o.gear_crest_truncation_mm},
                       {"cam_root_clearance_mm", &o.cam_root_clearance_mm},
-                      {"gear_root_clearance_mm", &o.gear_root_clearance_mm}};
+                      {"gear_root_clearance_mm", &o.gear_root_clearance_mm},
+                      {"tooth_tip_radius_mm", &o.tooth_tip_radius_mm}};
   std::vector<std::string> names;
   for (const Key& k : keys) names.emplace_back(k.name);
   t.reject_unknown(names);

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "helicam/core/units.hpp"
+#include "helicam/surface/tip_rounding.hpp"
 
 namespace helicam::surface {
 
@@ -111,6 +112,9 @@ PartFaces oscillating_tooth_faces(const drive::DriveDesign& d, const PartBodyOpt
   AngularProfile rear = drive::tooth_rear_profile(d);
   AngularProfile front = drive::tooth_front_profile(d);
   if (options.cam_root_clearance_mm > 0.0) rear = drive::truncated_below(rear, options.cam_root_clearance_mm);
+  if (options.tooth_tip_radius_mm > 0.0) {
+    front = round_tip(front, d.R_f_mm, d.R_a_mm, options.tooth_tip_radius_mm).profile;
+  }
   if (options.gear_root_clearance_mm > 0.0) front = drive::truncated_above(front, -options.gear_root_clearance_mm);
   part.lower = {std::move(rear), 0.0};
   part.upper = {std::move(front), tooth_length_mm(d, options)};
@@ -148,6 +152,16 @@ std::vector<core::Diagnostic> check_part_options(const drive::DriveDesign& d, co
   for (const auto& c : cuts) {
     if (!(std::isfinite(c.value) && c.value >= 0.0 && c.value < c.limit)) {
       add(c.key, c.value, fmt::format("must be >= 0 mm and less than {} = {:.6g} mm", c.what, c.limit));
+    }
+  }
+  const double tip = o.tooth_tip_radius_mm;
+  if (!(std::isfinite(tip) && tip >= 0.0)) {
+    add("tooth_tip_radius_mm", tip, "must be a radius >= 0 mm (0: a sharp tip)");
+  } else if (tip > 0.0) {
+    const double largest = max_tip_radius_mm(drive::tooth_front_profile(d), d.R_f_mm, d.R_a_mm);
+    if (tip > largest) {
+      add("tooth_tip_radius_mm", tip,
+          fmt::format("does not fit on the front flanks of the tooth: at most {:.4g} mm for this design", largest));
     }
   }
   return problems;

@@ -14,6 +14,7 @@ enum class FlankKind {
   Working,  ///< the flank that carries the load (lambda of each period)
   Return,   ///< the non-working, return flank (1 - lambda of each period)
   Land,     ///< a flat land (pitch 0) where a crest is truncated or a root relieved
+  Rounding, ///< a facet of a rounded tip (a short helicoid inscribed in the rounding arc)
 };
 
 /// One flank along a helix: z(phi) = z_begin + pitch (phi - phi_begin) on [phi_begin, phi_end].

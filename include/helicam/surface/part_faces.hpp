@@ -84,6 +84,8 @@ struct PartBodyOptions {
   double gear_crest_truncation_mm = 0.0;  ///< gear crests cut flat this far below z = h (tip land) [mm], 0 <= t < h
   double cam_root_clearance_mm = 0.0;     ///< tooth rear tip cut back this far, clear of the cam root [mm], below the rear wedge height
   double gear_root_clearance_mm = 0.0;    ///< tooth front tip cut back this far, clear of the gear root [mm], below the front wedge depth
+  double tooth_tip_radius_mm = 0.0;       ///< tooth front tip rounded to clear a ball of this radius seated in the gear root,
+                                          ///< in every section across the tip (surface/tip_rounding.hpp) [mm]; 0: sharp
 };
 
 /// Problems of part options for a design (keys are the field names, no file): negative or non-finite

@@ -9,27 +9,12 @@
 #include <filesystem>
 #include <string>
 
+#include "../support/designs.hpp"
 #include "helicam/drive/drive_design.hpp"
 #include "helicam/surface/part_faces.hpp"
 
 namespace helicam::test {
 
-/// D1 and D2 of docs/MATH.md, as samples/d1.toml and samples/d2.toml state them.
-inline drive::DriveDesign reference_design(double lambda) {
-  drive::DesignSpec spec;
-  spec.U = 2;
-  spec.z_E = 40;
-  spec.lambda = lambda;
-  spec.h_mm = 6.0;
-  spec.R_f_mm = 30.0;
-  spec.R_a_mm = 45.0;
-  spec.friction_coefficient = 0.1;
-  const drive::DesignResult result = drive::make_design(spec);
-  if (!result.design) throw std::runtime_error("reference design rejected");
-  return *result.design;
-}
-inline drive::DriveDesign d1() { return reference_design(0.5); }
-inline drive::DriveDesign d2() { return reference_design(0.7); }
 
 /// Integral of sqrt(r^2 + p^2) dr from 0 to r (up to a constant): (r W + p^2 ln(r + W)) / 2.
 inline double helicoid_strip(double r, double p) {

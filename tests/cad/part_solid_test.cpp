@@ -50,7 +50,7 @@ class ReferencePart : public ::testing::TestWithParam<Case> {};
 
 TEST_P(ReferencePart, IsValidClosedAndExact) {
   const Case& c = GetParam();
-  const PartFaces part = c.faces(test::reference_design(c.lambda), {});
+  const PartFaces part = c.faces(test::design(test::spec(2, 40, c.lambda)), {});
   const auto solid = build_part_solid(part);
   const SolidReport& r = solid.report();
   expect_sound(r, part, c.label);
@@ -96,19 +96,9 @@ TEST(PartSolid, TighterToleranceGivesASmallerFitError) {
 
 TEST(PartSolid, LiteralHandWithNarrowTeeth) {
   // The other consistent form of MATH.md: literal front end, reversed gear hand, z_O = z_E + U, narrow teeth.
-  drive::DesignSpec spec;
-  spec.U = 2;
-  spec.z_E = 40;
-  spec.lambda = 0.7;
-  spec.h_mm = 6.0;
-  spec.R_f_mm = 30.0;
-  spec.R_a_mm = 45.0;
-  spec.hand = drive::FrontHand::Literal;
-  spec.tooth_width_rad = 0.9 * helicam::core::two_pi / 42.0;
-  const drive::DesignResult result = drive::make_design(spec);
-  ASSERT_TRUE(result.design.has_value());
-  for (const auto& part : {surface::wave_generator_faces(*result.design), surface::end_face_gear_faces(*result.design),
-                           surface::oscillating_tooth_faces(*result.design)}) {
+  const drive::DriveDesign design = test::d2_literal();
+  for (const auto& part : {surface::wave_generator_faces(design), surface::end_face_gear_faces(design),
+                           surface::oscillating_tooth_faces(design)}) {
     const auto solid = build_part_solid(part);
     expect_sound(solid.report(), part, helicam::cad::part_name(part.part));
     EXPECT_EQ(solid.report().faces, expected_faces(part));

@@ -65,7 +65,7 @@ class StepRoundTrip : public ::testing::TestWithParam<Case> {};
 
 TEST_P(StepRoundTrip, OcctAndFreeCadReadTheSameSolid) {
   const Case& c = GetParam();
-  const surface::PartFaces part = c.faces(test::reference_design(c.lambda), {});
+  const surface::PartFaces part = c.faces(test::design(test::spec(2, 40, c.lambda)), {});
   const auto solid = build_part_solid(part);
   ASSERT_TRUE(solid.report().valid);
   const double exact = surface::volume_mm3(part);

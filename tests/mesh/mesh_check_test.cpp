@@ -51,20 +51,10 @@ INSTANTIATE_TEST_SUITE_P(Mesh, CheckedPart,
 
 TEST(CheckMesh, LiteralHandPartsAreClosedToo) {
   // The literal front end with the reversed (mirrored) gear: the gear's faces start at a negative angle.
-  drive::DesignSpec spec;
-  spec.U = 2;
-  spec.z_E = 40;
-  spec.lambda = 0.7;
-  spec.h_mm = 6.0;
-  spec.R_f_mm = 30.0;
-  spec.R_a_mm = 45.0;
-  spec.hand = drive::FrontHand::Literal;
-  spec.tooth_width_rad = core::deg_to_rad(8.0);
-  const drive::DesignResult d = drive::make_design(spec);
-  ASSERT_TRUE(d.design.has_value());
-  const surface::PartFaces gear = surface::end_face_gear_faces(*d.design);
+  const drive::DriveDesign design = test::d2_literal();
+  const surface::PartFaces gear = surface::end_face_gear_faces(design);
   ASSERT_LT(gear.phi_begin_rad, 0.0);
-  for (const surface::PartFaces& part : {gear, surface::oscillating_tooth_faces(*d.design)}) {
+  for (const surface::PartFaces& part : {gear, surface::oscillating_tooth_faces(design)}) {
     const TessellationResult r = tessellate(part);
     EXPECT_LE(r.max_deviation_mm, 1e-3);
     const MeshCheck c = check_mesh(r.mesh);

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "helicam/core/units.hpp"
+#include "../support/designs.hpp"
 #include "helicam/drive/drive_design.hpp"
 #include "helicam/mesh/tessellate.hpp"
 #include "helicam/surface/part_faces.hpp"
@@ -13,17 +14,7 @@
 namespace helicam::mesh::testing {
 
 /// D1 (lambda 0.5) and D2 (lambda 0.7) of samples/d1.toml and samples/d2.toml.
-inline drive::DriveDesign reference_design(int which) {
-  drive::DesignSpec spec;
-  spec.U = 2;
-  spec.z_E = 40;
-  spec.lambda = which == 1 ? 0.5 : 0.7;
-  spec.h_mm = 6.0;
-  spec.R_f_mm = 30.0;
-  spec.R_a_mm = 45.0;
-  spec.friction_coefficient = 0.1;
-  return drive::make_design(spec).design.value();
-}
+inline drive::DriveDesign reference_design(int which) { return which == 1 ? test::d1() : test::d2(); }
 
 enum class Part { Cam, Gear, Tooth };
 

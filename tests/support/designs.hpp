@@ -36,4 +36,13 @@ inline drive::DriveDesign design(const drive::DesignSpec& s) {
 inline drive::DriveDesign d1() { return design(spec(2, 40, 0.5)); }
 inline drive::DriveDesign d2() { return design(spec(2, 40, 0.7)); }
 
+/// D2 in the other consistent form of MATH.md: literal front end, reversed gear hand, z_O = z_E + U = 42,
+/// narrow teeth (8 deg of the 8.57 deg slot pitch).
+inline drive::DriveDesign d2_literal() {
+  drive::DesignSpec s = spec(2, 40, 0.7);
+  s.hand = drive::FrontHand::Literal;
+  s.tooth_width_rad = 8.0 * 3.14159265358979323846 / 180.0;
+  return design(s);
+}
+
 }  // namespace helicam::test

@@ -21,6 +21,7 @@ helicam_module(job
   PUBLIC_DEPS helicam::surface nlohmann_json::nlohmann_json
   PRIVATE_DEPS helicam::cad helicam::mesh tomlplusplus::tomlplusplus fmt::fmt)
 
+add_subdirectory(toolpath)
 add_executable(helicam cli/main.cpp cli/cmd_design.cpp cli/cmd_cad.cpp)
 target_link_libraries(helicam PRIVATE helicam::job CLI11::CLI11 spdlog::spdlog fmt::fmt)
 helicam_warnings(helicam)

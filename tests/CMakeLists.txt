@@ -28,3 +28,4 @@ add_dependencies(cli_tests helicam)
 
 add_subdirectory(mesh)
 add_subdirectory(cad)
+add_subdirectory(toolpath)

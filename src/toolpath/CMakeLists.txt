@@ -1,0 +1,5 @@
+# Module toolpath: tool, strategies, tool-axis policies, reachability, linking (Eigen only).
+helicam_module(toolpath
+  SOURCES tool.cpp toolpath.cpp reachability.cpp strategy.cpp
+          tool_axis.cpp linking.cpp plan.cpp
+  PUBLIC_DEPS helicam::surface)

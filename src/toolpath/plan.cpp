@@ -1,0 +1,305 @@
+#include "helicam/toolpath/plan.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include <Eigen/Geometry>
+
+namespace helicam::toolpath {
+
+namespace {
+
+using surface::PartFaces;
+
+std::string num(double v) {
+  std::ostringstream s;
+  s.precision(10);
+  s << v;
+  return s.str();
+}
+
+core::Diagnostic problem(std::string key, double value, std::string message) {
+  core::Diagnostic d;
+  d.key = std::move(key);
+  d.value = num(value);
+  d.message = std::move(message);
+  return d;
+}
+
+bool selected(const PartFaces& part, int k, FlankSelection s) {
+  const drive::FlankKind kind = part.flanks[k].kind;
+  switch (s) {
+    case FlankSelection::All: return true;
+    case FlankSelection::Working: return kind == drive::FlankKind::Working;
+    case FlankSelection::Return: return kind == drive::FlankKind::Return;
+  }
+  return false;
+}
+
+double angle_between(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::atan2(a.cross(b).norm(), a.dot(b));
+}
+
+/// Splits screws whose axis turns more than max_step and refines crest pivots (same contact point) whose
+/// axis or normal steps exceed it; returns the number of other moves that still exceed it.
+int bound_axis_steps(PassChain& c, double max_step, double R) {
+  std::vector<Pose> poses{c.poses.front()};
+  std::vector<Move> moves;
+  int over = 0;
+  for (std::size_t i = 0; i < c.moves.size(); ++i) {
+    const Pose& a = c.poses[i];
+    const Pose& b = c.poses[i + 1];
+    if (const auto* s = std::get_if<ScrewMove>(&c.moves[i])) {
+      const int n = screw_substeps(a, *s, 1e300, max_step);
+      const ScrewMove piece{s->angle_rad / n, s->pitch_mm_per_rad};
+      for (int k = 1; k < n; ++k) {
+        moves.emplace_back(piece);
+        poses.push_back(screw_pose(a, piece, piece.angle_rad * k));
+      }
+      moves.emplace_back(piece);
+      poses.push_back(b);
+      continue;
+    }
+    const double step = angle_between(a.axis, b.axis);
+    const bool pivot = (a.contact_mm - b.contact_mm).norm() < 1e-12 && a.flank >= 0;
+    if (step > max_step && pivot) {
+      const int n = static_cast<int>(std::ceil(step / max_step));
+      const Eigen::Vector3d m1 = (a.center_mm - a.contact_mm) / R;
+      const Eigen::Vector3d m2 = (b.center_mm - b.contact_mm) / R;
+      const double g = angle_between(m1, m2);
+      const double ga = angle_between(a.axis, b.axis);
+      for (int k = 1; k < n; ++k) {
+        const double t = static_cast<double>(k) / n;
+        Pose p = a;
+        p.flags |= kFlagCrestPivot;
+        const Eigen::Vector3d m = g < 1e-12 ? m1 : ((std::sin((1 - t) * g) * m1 + std::sin(t * g) * m2) / std::sin(g)).normalized();
+        p.center_mm = a.contact_mm + R * m;
+        p.axis = ga < 1e-12 ? a.axis
+                            : ((std::sin((1 - t) * ga) * a.axis + std::sin(t * ga) * b.axis) / std::sin(ga)).normalized();
+        moves.emplace_back(LinearMove{});
+        poses.push_back(p);
+      }
+    } else if (step > max_step) {
+      ++over;
+    }
+    moves.emplace_back(LinearMove{});
+    poses.push_back(b);
+  }
+  c.poses = std::move(poses);
+  c.moves = std::move(moves);
+  return over;
+}
+
+}  // namespace
+
+std::vector<core::Diagnostic> validate(const PlanOptions& o, const Tool& tool, const PartFaces& part) {
+  std::vector<core::Diagnostic> out;
+  const double R = tool.radius_mm;
+  if (!std::isfinite(o.scallop_mm) || o.scallop_mm <= 0.0 || (R > 0.0 && o.scallop_mm >= R)) {
+    out.push_back(problem("scallop_mm", o.scallop_mm, "the scallop height must be > 0 mm and below the ball radius " + num(R)));
+  }
+  if (!std::isfinite(o.chord_tolerance_mm) || o.chord_tolerance_mm <= 0.0 || (R > 0.0 && o.chord_tolerance_mm >= R)) {
+    out.push_back(problem("chord_tolerance_mm", o.chord_tolerance_mm,
+                          "the chord tolerance must be > 0 mm and below the ball radius " + num(R)));
+  }
+  const double r0 = o.r_min_mm.value_or(part.r_inner_mm);
+  const double r1 = o.r_max_mm.value_or(part.r_outer_mm);
+  if (!(r0 >= part.r_inner_mm - 1e-12) || !(r0 < part.r_outer_mm)) {
+    out.push_back(problem("r_min_mm", r0, "must be in [" + num(part.r_inner_mm) + ", " + num(part.r_outer_mm) + ")"));
+  }
+  if (!(r1 <= part.r_outer_mm + 1e-12) || !(r1 > r0)) {
+    out.push_back(problem("r_max_mm", r1, "must be in (r_min_mm, " + num(part.r_outer_mm) + "]"));
+  }
+  if (!(o.smoothing.max_step_rad > 0.0)) {
+    out.push_back(problem("smoothing.max_step_rad", o.smoothing.max_step_rad, "must be > 0 rad"));
+  }
+  if (!(o.smoothing.weight > 0.0 && o.smoothing.weight <= 1.0)) {
+    out.push_back(problem("smoothing.weight", o.smoothing.weight, "must be in (0, 1]"));
+  }
+  if (o.smoothing.iterations < 0) {
+    out.push_back(problem("smoothing.iterations", o.smoothing.iterations, "must be >= 0"));
+  }
+  if (const auto* lt = std::get_if<LeadTilt>(&o.axis)) {
+    if (!(std::abs(lt->lead_rad) < 1.5707963267948966)) out.push_back(problem("axis.lead_rad", lt->lead_rad, "must be in (-pi/2, pi/2)"));
+    if (!(std::abs(lt->tilt_rad) < 1.5707963267948966)) out.push_back(problem("axis.tilt_rad", lt->tilt_rad, "must be in (-pi/2, pi/2)"));
+  }
+  if (const auto* cs = std::get_if<ClearanceSearch>(&o.axis)) {
+    if (!cs->clearance) {
+      core::Diagnostic d;
+      d.key = "axis.clearance";
+      d.message = "the clearance-search policy needs a clearance callback (from the collision module)";
+      out.push_back(d);
+    }
+    if (!(cs->max_tilt_rad > 0.0)) out.push_back(problem("axis.max_tilt_rad", cs->max_tilt_rad, "must be > 0 rad"));
+  }
+  const LinkOptions& l = o.linking;
+  if (!(l.clearance_mm > 0.0)) out.push_back(problem("linking.clearance_mm", l.clearance_mm, "must be > 0 mm"));
+  if (!(l.retract_mm > 0.0)) out.push_back(problem("linking.retract_mm", l.retract_mm, "must be > 0 mm"));
+  if (!(l.direct_link_max_mm >= 0.0)) out.push_back(problem("linking.direct_link_max_mm", l.direct_link_max_mm, "must be >= 0 mm"));
+  if (!(l.lead_radius_mm >= 0.0)) out.push_back(problem("linking.lead_radius_mm", l.lead_radius_mm, "must be >= 0 mm"));
+  if (!(l.link_gouge_tolerance_mm >= 0.0)) {
+    out.push_back(problem("linking.link_gouge_tolerance_mm", l.link_gouge_tolerance_mm, "must be >= 0 mm"));
+  }
+  if (l.clearance_kind == ClearanceKind::Cylinder && l.cylinder_radius_mm != 0.0 &&
+      !(l.cylinder_radius_mm > part.r_outer_mm + R)) {
+    out.push_back(problem("linking.cylinder_radius_mm", l.cylinder_radius_mm,
+                          "must be 0 (automatic) or > r_outer + R = " + num(part.r_outer_mm + R)));
+  }
+  return out;
+}
+
+PlanResult plan_finishing(const PartFaces& part, const Tool& tool, const PlanOptions& o) {
+  PlanResult res;
+  for (core::Diagnostic d : validate(tool)) {
+    d.key = "tool." + d.key;
+    res.problems.push_back(std::move(d));
+  }
+  if (!res.problems.empty()) return res;
+  res.problems = validate(o, tool, part);
+  if (!res.problems.empty()) return res;
+
+  const double R = tool.radius_mm;
+  const double tol = o.chord_tolerance_mm;
+  res.reach = reachability(part, R);
+  const int n = static_cast<int>(part.flanks.size());
+  std::vector<int> flanks;
+  for (int k = 0; k < n; ++k) {
+    if (!selected(part, k, o.flanks)) continue;
+    if (!res.reach.flanks[k].reachable_anywhere) {
+      for (const core::Diagnostic& d : res.reach.problems) {
+        if (d.message.find("flank " + std::to_string(k) + ":") != std::string::npos) {
+          core::Diagnostic e = d;
+          e.key = "tool." + d.key;
+          res.problems.push_back(e);
+        }
+      }
+      continue;
+    }
+    flanks.push_back(k);
+  }
+  if (!res.problems.empty()) return res;
+  if (flanks.empty()) {
+    core::Diagnostic d;
+    d.key = "flanks";
+    d.message = "the selection holds no flank of this part";
+    res.problems.push_back(d);
+    return res;
+  }
+
+  const double s = scallop_stepover_mm(R, o.scallop_mm);
+  res.stats.stepover_mm = s;
+  const double r0 = o.r_min_mm.value_or(part.r_inner_mm);
+  const double r1 = o.r_max_mm.value_or(part.r_outer_mm);
+  const bool zigzag = o.ordering == Ordering::ZigZag;
+  std::vector<PassChain> chains;
+
+  if (o.strategy == Strategy::Helix) {
+    const std::vector<double> radii = even_steps(r0, r1, s);
+    bool whole = o.flanks == FlankSelection::All && part.full_turn;
+    for (int k = 0; whole && k < n; ++k) whole = res.reach.flanks[k].reachable_everywhere;
+    if (whole) {
+      for (std::size_t i = 0; i < radii.size(); ++i) {
+        PassChain c = helix_pass_whole_face(part, radii[i], R, tol);
+        if (c.poses.empty()) continue;
+        if (zigzag && i % 2 == 1) reverse_chain(c.poses, c.moves);
+        chains.push_back(std::move(c));
+      }
+    } else {
+      for (const int k : flanks) {
+        int count = 0;
+        for (const double r : radii) {
+          PassChain c = helix_pass_on_flank(part, k, r, R);
+          if (c.poses.empty()) continue;
+          if (zigzag && count % 2 == 1) reverse_chain(c.poses, c.moves);
+          ++count;
+          chains.push_back(std::move(c));
+        }
+      }
+    }
+  } else {
+    const std::vector<EdgeFlanks> edges = flank_edges(part);
+    for (const int k : flanks) {
+      // The angular band reachable at every radius of [r0, r1].
+      double lo = -1e300;
+      double hi = 1e300;
+      for (int i = 0; i <= 64; ++i) {
+        const FlankBand b = flank_band(part, edges, k, r0 + (r1 - r0) * i / 64.0, R);
+        lo = std::max(lo, b.phi_begin_rad);
+        hi = std::min(hi, b.empty ? -1e300 : b.phi_end_rad);
+      }
+      if (!(hi > lo)) {
+        res.problems.push_back(problem("tool.radius_mm", R,
+                                       "radial passes: no angle of flank " + std::to_string(k) +
+                                           " is reachable across the whole radial band; use helix passes or a smaller ball"));
+        continue;
+      }
+      const double dphi = radial_step_rad(part.flanks[k].surface, s, r1);
+      int count = 0;
+      for (const double phi : even_steps(lo, hi, dphi)) {
+        const bool out = !zigzag || count % 2 == 0;
+        chains.push_back(radial_pass(part, k, phi, out ? r0 : r1, out ? r1 : r0, R, tol));
+        ++count;
+      }
+    }
+  }
+  if (o.pencil_passes) {
+    for (const EdgeFlanks& e : flank_edges(part)) {
+      if (e.convex) continue;
+      const bool want = std::find(flanks.begin(), flanks.end(), e.left) != flanks.end() ||
+                        std::find(flanks.begin(), flanks.end(), e.right) != flanks.end();
+      if (!want) continue;
+      PassChain c = pencil_pass(part, e, r0, r1, R, tol);
+      if (!c.poses.empty()) chains.push_back(std::move(c));
+    }
+  }
+
+  int missed = 0;
+  int over = 0;
+  for (PassChain& c : chains) {
+    missed += assign_axes(part, c.poses, c.moves, o.axis);
+    smooth_axes(c.poses, c.moves, o.smoothing);
+    over += bound_axis_steps(c, o.smoothing.max_step_rad, R);
+  }
+  if (missed > 0) {
+    res.problems.push_back(problem("axis", missed,
+                                   std::to_string(missed) + " poses where the tool-axis policy could not reach the required "
+                                                            "clearance (flagged kFlagAxisLimited)"));
+  }
+  if (over > 0) {
+    res.problems.push_back(problem("smoothing.max_step_rad", o.smoothing.max_step_rad,
+                                   std::to_string(over) + " linear moves turn the tool axis by more than the bound"));
+  }
+
+  LinkResult linked = link_passes(part, R, chains, o.linking);
+  res.path = std::move(linked.path);
+  for (core::Diagnostic& d : linked.problems) {
+    d.key = "linking." + d.key;
+    res.problems.push_back(std::move(d));
+  }
+  PlanStats& st = res.stats;
+  st.passes = static_cast<int>(res.path.passes.size());
+  st.poses = static_cast<int>(res.path.poses.size());
+  for (std::size_t i = 0; i < res.path.moves.size(); ++i) {
+    if (std::holds_alternative<ScrewMove>(res.path.moves[i])) {
+      ++st.screw_moves;
+    } else {
+      ++st.linear_moves;
+    }
+  }
+  for (const PassInfo& p : res.path.passes) {
+    for (std::size_t i = p.first_pose; i < p.last_pose; ++i) {
+      const Pose& a = res.path.poses[i];
+      if (const auto* sc = std::get_if<ScrewMove>(&res.path.moves[i])) {
+        st.cut_length_mm += std::abs(sc->angle_rad) * std::hypot(std::hypot(a.center_mm.x(), a.center_mm.y()), sc->pitch_mm_per_rad);
+      } else {
+        st.cut_length_mm += (res.path.poses[i + 1].center_mm - a.center_mm).norm();
+      }
+    }
+  }
+  st.max_axis_step_rad = max_axis_step_rad(res.path.poses, res.path.moves);
+  res.ok = true;
+  return res;
+}
+
+}  // namespace helicam::toolpath

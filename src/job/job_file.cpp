@@ -1,6 +1,8 @@
 #include "helicam/job/job_file.hpp"
 
+#include <cmath>
 #include <fstream>
+#include <stdexcept>
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
@@ -15,7 +17,7 @@ namespace {
 using core::Diagnostic;
 
 constexpr std::size_t kMaxJobFileBytes = 1 << 20;  // job files are a few hundred bytes; refuse anything huge
-const std::vector<std::string> kTables = {"design", "parts"};
+const std::vector<std::string> kTables = {"design", "parts", "tool", "operation"};
 
 drive::DesignSpec read_design(TableReader& t) {
   t.reject_unknown({"U", "z_E", "z_O", "lambda", "h_mm", "R_f_mm", "R_a_mm", "hand", "tooth_width_deg",
@@ -59,6 +61,177 @@ surface::PartBodyOptions read_parts(TableReader& t) {
   return o;
 }
 
+/// [[tool]] tables.
+std::vector<NamedTool> read_tools(const toml::array* tables, std::string_view text, const std::string& source,
+                                  std::vector<Diagnostic>& problems) {
+  std::vector<NamedTool> tools;
+  if (!tables) return tools;
+  for (std::size_t i = 0; i < tables->size(); ++i) {
+    const toml::table* table = (*tables)[i].as_table();
+    if (!table) continue;  // a TOML array of tables only holds tables
+    TableReader t(*table, fmt::format("tool[{}]", i), text, source);
+    t.reject_unknown({"name", "radius_mm", "flute_length_mm", "taper_angle_deg", "neck_radius_mm", "neck_length_mm",
+                      "shank_radius_mm", "shank_length_mm", "holder"});
+    NamedTool named;
+    t.require("name", "the name operations refer to");
+    t.require("radius_mm", "the ball radius in mm");
+    named.name = t.text("name", "the tool's name").value_or("");
+    toolpath::Tool& tool = named.tool;
+    tool.radius_mm = t.number("radius_mm", "the ball radius in mm").value_or(tool.radius_mm);
+    tool.flute_length_mm = t.number("flute_length_mm", "mm").value_or(tool.flute_length_mm);
+    if (const auto taper = t.number("taper_angle_deg", "the taper half-angle in degrees")) {
+      tool.taper_angle_rad = core::deg_to_rad(*taper);
+    }
+    tool.neck_radius_mm = t.number("neck_radius_mm", "mm").value_or(tool.neck_radius_mm);
+    tool.neck_length_mm = t.number("neck_length_mm", "mm").value_or(tool.neck_length_mm);
+    tool.shank_radius_mm = t.number("shank_radius_mm", "mm").value_or(tool.shank_radius_mm);
+    tool.shank_length_mm = t.number("shank_length_mm", "mm").value_or(tool.shank_length_mm);
+    if (const toml::node* holder = table->get("holder")) {
+      const toml::array* pieces = holder->as_array();
+      if (!pieces || !pieces->is_array_of_tables()) {
+        t.reject("holder", "must be an array of tables {length_mm, radius_bottom_mm, radius_top_mm}");
+      } else {
+        tool.holder.clear();
+        for (std::size_t k = 0; k < pieces->size(); ++k) {
+          TableReader h(*(*pieces)[k].as_table(), fmt::format("tool[{}].holder[{}]", i, k), text, source);
+          h.reject_unknown({"length_mm", "radius_bottom_mm", "radius_top_mm"});
+          toolpath::HolderSegment seg;
+          seg.length_mm = h.number("length_mm", "mm").value_or(seg.length_mm);
+          seg.radius_bottom_mm = h.number("radius_bottom_mm", "mm").value_or(seg.radius_bottom_mm);
+          seg.radius_top_mm = h.number("radius_top_mm", "mm").value_or(seg.radius_top_mm);
+          tool.holder.push_back(seg);
+          problems.insert(problems.end(), h.problems().begin(), h.problems().end());
+        }
+      }
+    }
+    std::vector<Diagnostic> found = toolpath::validate(tool);
+    for (auto& d : found) {
+      if (d.key == "taper_angle_rad") d.key = "taper_angle_deg";
+    }
+    t.add_located(found);
+    for (const NamedTool& other : tools) {
+      if (!named.name.empty() && other.name == named.name) {
+        t.reject("name", fmt::format("another [[tool]] is already called \"{}\"; names must be unique", named.name));
+      }
+    }
+    problems.insert(problems.end(), t.problems().begin(), t.problems().end());
+    tools.push_back(std::move(named));
+  }
+  return tools;
+}
+
+/// Maps a planner option key to the job file's key of [[operation]].
+std::string operation_key(const std::string& key) {
+  if (key == "smoothing.max_step_rad") return "max_axis_step_deg";
+  if (key.rfind("linking.", 0) == 0) return key.substr(8);
+  if (key == "axis.lead_rad") return "lead_deg";
+  if (key == "axis.tilt_rad") return "tilt_deg";
+  return key;
+}
+
+/// [[operation]] tables; the planner's own checks need the part and the tool, so they run here too.
+std::vector<Operation> read_operations(const toml::array* tables, const Job& job, std::string_view text,
+                                       const std::string& source, std::vector<Diagnostic>& problems) {
+  std::vector<Operation> ops;
+  if (!tables) return ops;
+  for (std::size_t i = 0; i < tables->size(); ++i) {
+    const toml::table* table = (*tables)[i].as_table();
+    if (!table) continue;
+    TableReader t(*table, fmt::format("operation[{}]", i), text, source);
+    t.reject_unknown({"name", "part", "tool", "strategy", "ordering", "flanks", "scallop_mm", "chord_tolerance_mm",
+                      "pencil_passes", "r_min_mm", "r_max_mm", "axis", "lead_deg", "tilt_deg", "max_axis_step_deg",
+                      "rapids", "clearance_mm", "retract_mm", "lead_radius_mm", "feed_mm_per_min",
+                      "rapid_mm_per_min"});
+    t.require("name", "names the operation's output files");
+    t.require("part", "\"wave_generator\" or \"end_face_gear\"");
+    t.require("tool", "the name of a [[tool]]");
+    Operation op;
+    op.name = t.text("name", "the operation's name").value_or("");
+    if (const auto part = t.choice("part", {"wave_generator", "end_face_gear"})) {
+      op.part = *part == "wave_generator" ? surface::PartKind::WaveGenerator : surface::PartKind::EndFaceGear;
+    }
+    op.tool = t.text("tool", "the name of a [[tool]]").value_or("");
+    const NamedTool* tool = nullptr;
+    for (const NamedTool& candidate : job.tools) {
+      if (candidate.name == op.tool) tool = &candidate;
+    }
+    if (!op.tool.empty() && !tool) {
+      std::string names;
+      for (const NamedTool& candidate : job.tools) names += (names.empty() ? "\"" : ", \"") + candidate.name + "\"";
+      t.reject("tool", fmt::format("no [[tool]] has this name; the job's tools: {}", names.empty() ? "none" : names));
+    }
+    toolpath::PlanOptions& plan = op.plan;
+    if (const auto v = t.choice("strategy", {"helix", "radial"})) {
+      plan.strategy = *v == "helix" ? toolpath::Strategy::Helix : toolpath::Strategy::Radial;
+    }
+    if (const auto v = t.choice("ordering", {"zigzag", "oneway"})) {
+      plan.ordering = *v == "zigzag" ? toolpath::Ordering::ZigZag : toolpath::Ordering::OneWay;
+    }
+    if (const auto v = t.choice("flanks", {"all", "working", "return"})) {
+      plan.flanks = *v == "all" ? toolpath::FlankSelection::All
+                    : *v == "working" ? toolpath::FlankSelection::Working
+                                      : toolpath::FlankSelection::Return;
+    }
+    plan.scallop_mm = t.number("scallop_mm", "the scallop height target in mm").value_or(plan.scallop_mm);
+    plan.chord_tolerance_mm = t.number("chord_tolerance_mm", "mm").value_or(plan.chord_tolerance_mm);
+    plan.pencil_passes = t.boolean("pencil_passes", "a pencil pass along each root").value_or(plan.pencil_passes);
+    plan.r_min_mm = t.number("r_min_mm", "the inner contact radius in mm");
+    plan.r_max_mm = t.number("r_max_mm", "the outer contact radius in mm");
+    if (const auto v = t.choice("axis", {"fixed", "lead_tilt", "bisector", "auto"})) {
+      op.axis = *v == "fixed" ? AxisChoice::Fixed
+                : *v == "lead_tilt" ? AxisChoice::LeadTilt
+                : *v == "bisector" ? AxisChoice::Bisector
+                                   : AxisChoice::Auto;
+    }
+    const double lead = core::deg_to_rad(t.number("lead_deg", "degrees").value_or(0.0));
+    const double tilt = core::deg_to_rad(t.number("tilt_deg", "degrees").value_or(0.0));
+    if (op.axis != AxisChoice::LeadTilt) {
+      for (const char* key : {"lead_deg", "tilt_deg"}) {
+        if (table->get(key)) t.reject(key, "applies only with axis = \"lead_tilt\"");
+      }
+    }
+    switch (op.axis) {
+      case AxisChoice::Fixed: plan.axis = toolpath::FixedAxis{}; break;
+      case AxisChoice::LeadTilt: plan.axis = toolpath::LeadTilt{lead, tilt}; break;
+      case AxisChoice::Bisector: plan.axis = toolpath::GrooveBisector{}; break;
+      case AxisChoice::Auto: plan.axis = toolpath::GrooveBisector{}; break;  // the run adds the clearance search
+    }
+    if (const auto step = t.number("max_axis_step_deg", "degrees")) plan.smoothing.max_step_rad = core::deg_to_rad(*step);
+    if (const auto v = t.choice("rapids", {"plane", "cylinder"})) {
+      plan.linking.clearance_kind = *v == "plane" ? toolpath::ClearanceKind::Plane : toolpath::ClearanceKind::Cylinder;
+    }
+    plan.linking.clearance_mm = t.number("clearance_mm", "mm").value_or(plan.linking.clearance_mm);
+    plan.linking.retract_mm = t.number("retract_mm", "mm").value_or(plan.linking.retract_mm);
+    plan.linking.lead_radius_mm = t.number("lead_radius_mm", "mm").value_or(plan.linking.lead_radius_mm);
+    op.feed_mm_per_min = t.number("feed_mm_per_min", "mm/min").value_or(op.feed_mm_per_min);
+    op.rapid_mm_per_min = t.number("rapid_mm_per_min", "mm/min").value_or(op.rapid_mm_per_min);
+    for (const char* key : {"feed_mm_per_min", "rapid_mm_per_min"}) {
+      const double v = std::string(key) == "feed_mm_per_min" ? op.feed_mm_per_min : op.rapid_mm_per_min;
+      if (table->get(key) && !(std::isfinite(v) && v > 0.0)) t.reject(key, "must be a speed > 0 mm/min");
+    }
+    for (const Operation& other : ops) {
+      if (!op.name.empty() && other.name == op.name) {
+        t.reject("name", fmt::format("another [[operation]] is already called \"{}\"; names must be unique", op.name));
+      }
+    }
+    if (tool) {
+      const surface::PartFaces part = op.part == surface::PartKind::WaveGenerator
+                                          ? surface::wave_generator_faces(job.design, job.parts)
+                                          : surface::end_face_gear_faces(job.design, job.parts);
+      std::vector<Diagnostic> found;
+      for (Diagnostic d : toolpath::validate(plan, tool->tool, part)) {
+        if (d.key.rfind("tool.", 0) == 0) continue;  // reported with the [[tool]] itself
+        d.key = operation_key(d.key);
+        found.push_back(std::move(d));
+      }
+      t.add_located(found);
+    }
+    problems.insert(problems.end(), t.problems().begin(), t.problems().end());
+    ops.push_back(std::move(op));
+  }
+  return ops;
+}
+
 Diagnostic file_problem(const std::string& source, const std::string& key, const toml::node* node,
                         std::string message) {
   Diagnostic d;
@@ -91,10 +264,12 @@ Job parse_job(std::string_view text, const std::string& source) {
   for (const auto& [key, node] : root) {
     if (std::find(kTables.begin(), kTables.end(), key.str()) == kTables.end()) {
       problems.push_back(file_problem(source, std::string(key.str()), &node,
-                                      "unknown top-level key; allowed: the tables [design] and [parts]"));
-    } else if (!node.is_table()) {
+                                      "unknown top-level key; allowed: the tables [design], [parts], [[tool]] and [[operation]]"));
+    } else if ((key.str() == "tool" || key.str() == "operation") ? !node.is_array_of_tables() : !node.is_table()) {
+      const bool array = key.str() == "tool" || key.str() == "operation";
       problems.push_back(file_problem(source, std::string(key.str()), &node,
-                                      fmt::format("must be a table ([{}])", key.str())));
+                                      array ? fmt::format("must be an array of tables ([[{}]])", key.str())
+                                            : fmt::format("must be a table ([{}])", key.str())));
     }
   }
   const toml::table* design_table = root["design"].as_table();
@@ -118,8 +293,20 @@ Job parse_job(std::string_view text, const std::string& source) {
   if (result.design) parts_reader.add_located(surface::check_part_options(*result.design, parts));
   problems.insert(problems.end(), parts_reader.problems().begin(), parts_reader.problems().end());
 
+  Job job{source, result.design.value_or(drive::DriveDesign{}), parts, {}, {}};
+  job.tools = read_tools(root["tool"].as_array(), text, source, problems);
+  if (result.design && parts_reader.problems().empty()) {
+    job.operations = read_operations(root["operation"].as_array(), job, text, source, problems);
+  }
   if (!problems.empty() || !result.design) throw core::InvalidInput(std::move(problems));
-  return {source, *result.design, parts};
+  return job;
+}
+
+const toolpath::Tool& Job::tool_of(const Operation& op) const {
+  for (const NamedTool& t : tools) {
+    if (t.name == op.tool) return t.tool;
+  }
+  throw std::logic_error("operation " + op.name + " names an unknown tool " + op.tool);
 }
 
 Job read_job_file(const std::filesystem::path& path) {

@@ -58,6 +58,40 @@ std::optional<double> TableReader::number(const char* key, const char* what) {
   return node->value<double>();
 }
 
+std::optional<bool> TableReader::boolean(const char* key, const char* what) {
+  const toml::node* node = table_.get(key);
+  if (!node) return std::nullopt;
+  if (const auto v = node->value_exact<bool>()) return v;
+  problem(key, *node, fmt::format("must be true or false ({})", what));
+  failed_.insert(key);
+  return std::nullopt;
+}
+
+std::optional<std::string> TableReader::text(const char* key, const char* what) {
+  const toml::node* node = table_.get(key);
+  if (!node) return std::nullopt;
+  if (auto v = node->value_exact<std::string>()) return v;
+  problem(key, *node, fmt::format("must be a string ({})", what));
+  failed_.insert(key);
+  return std::nullopt;
+}
+
+void TableReader::reject(const char* key, std::string message) {
+  problem(key, *table_.get(key), std::move(message));
+  failed_.insert(key);
+}
+
+void TableReader::require(const char* key, const char* what) {
+  if (table_.get(key)) return;
+  core::Diagnostic d;
+  d.file = source_;
+  d.key = name_ + "." + key;
+  d.line = static_cast<int>(table_.source().begin.line);
+  d.message = fmt::format("missing: required in [{}] ({})", name_, what);
+  problems_.push_back(std::move(d));
+  failed_.insert(key);
+}
+
 std::optional<std::string> TableReader::choice(const char* key, const std::vector<std::string>& allowed) {
   const toml::node* node = table_.get(key);
   if (!node) return std::nullopt;

@@ -25,6 +25,10 @@ class TableReader {
   std::optional<int> integer(const char* key, const char* what);
   /// The number (integer or float) at `key`, empty when absent or malformed.
   std::optional<double> number(const char* key, const char* what);
+  /// The boolean at `key`, empty when absent or malformed.
+  std::optional<bool> boolean(const char* key, const char* what);
+  /// A string at `key`, empty when absent or not a string.
+  std::optional<std::string> text(const char* key, const char* what);
   /// The string at `key`, which must be one of `allowed`; empty when absent or malformed.
   std::optional<std::string> choice(const char* key, const std::vector<std::string>& allowed);
 
@@ -36,6 +40,11 @@ class TableReader {
   /// Validator problems located and appended, except those on keys that already failed to read.
   void add_located(const std::vector<core::Diagnostic>& problems);
   std::vector<core::Diagnostic>& problems() { return problems_; }
+  /// Reports a problem with the value at `key` of this table (which must be present).
+  void reject(const char* key, std::string message);
+  /// Reports a missing required key at the table's line.
+  void require(const char* key, const char* what);
+  const std::string& name() const { return name_; }
 
  private:
   void problem(const std::string& key, const toml::node& node, std::string message);

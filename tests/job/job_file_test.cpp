@@ -5,6 +5,7 @@
 #include <string>
 
 #include "helicam/core/error.hpp"
+#include "helicam/core/units.hpp"
 
 namespace helicam::job {
 namespace {
@@ -130,6 +131,84 @@ TEST(JobFile, PartsTable) {
   EXPECT_EQ(ds[1].key, "parts.gear_crest_truncation_mm");
   EXPECT_EQ(ds[1].line, 9);
   EXPECT_EQ(ds[1].value, "7");
+}
+
+}  // namespace
+}  // namespace helicam::job
+
+namespace helicam::job {
+namespace {
+
+const std::string kTools = R"(
+[[tool]]
+name = "ball1"
+radius_mm = 1.0
+taper_angle_deg = 2
+holder = [{length_mm = 30, radius_bottom_mm = 10, radius_top_mm = 12}]
+
+[[operation]]
+name = "cam_finish"
+part = "wave_generator"
+tool = "ball1"
+strategy = "radial"
+ordering = "oneway"
+flanks = "working"
+scallop_mm = 0.003
+axis = "lead_tilt"
+lead_deg = 3
+feed_mm_per_min = 800
+)";
+
+TEST(JobFile, ToolsAndOperations) {
+  const Job job = parse_job(kD2 + kTools, "j.toml");
+  ASSERT_EQ(job.tools.size(), 1u);
+  EXPECT_EQ(job.tools[0].name, "ball1");
+  EXPECT_NEAR(job.tools[0].tool.taper_angle_rad, 2.0 * core::pi / 180.0, 1e-15);
+  ASSERT_EQ(job.tools[0].tool.holder.size(), 1u);
+  EXPECT_DOUBLE_EQ(job.tools[0].tool.holder[0].radius_top_mm, 12.0);
+  ASSERT_EQ(job.operations.size(), 1u);
+  const Operation& op = job.operations[0];
+  EXPECT_EQ(op.part, surface::PartKind::WaveGenerator);
+  EXPECT_EQ(op.plan.strategy, toolpath::Strategy::Radial);
+  EXPECT_EQ(op.plan.ordering, toolpath::Ordering::OneWay);
+  EXPECT_EQ(op.plan.flanks, toolpath::FlankSelection::Working);
+  EXPECT_DOUBLE_EQ(op.plan.scallop_mm, 0.003);
+  EXPECT_EQ(op.axis, AxisChoice::LeadTilt);
+  ASSERT_TRUE(std::holds_alternative<toolpath::LeadTilt>(op.plan.axis));
+  EXPECT_NEAR(std::get<toolpath::LeadTilt>(op.plan.axis).lead_rad, 3.0 * core::pi / 180.0, 1e-15);
+  EXPECT_DOUBLE_EQ(op.feed_mm_per_min, 800.0);
+  EXPECT_EQ(&job.tool_of(op), &job.tools[0].tool);
+}
+
+TEST(JobFile, BadToolsAndOperationsNameTheKey) {
+  const std::string text = kD2 + R"(
+[[tool]]
+name = "ball1"
+radius_mm = -1.0
+
+[[operation]]
+name = "op"
+part = "gear"
+tool = "ball2"
+strategy = "spiral"
+chord_tolerance_mm = 0
+)";
+  const auto ds = rejected(text);
+  std::vector<std::string> keys;
+  for (const auto& d : ds) keys.push_back(d.key);
+  for (const char* key : {"tool[0].radius_mm", "operation[0].part", "operation[0].tool", "operation[0].strategy"}) {
+    EXPECT_NE(std::find(keys.begin(), keys.end(), key), keys.end()) << key;
+  }
+  for (const auto& d : ds) EXPECT_GT(d.line, 0) << core::format(d);
+}
+
+TEST(JobFile, PlannerChecksAreLocatedInTheOperation) {
+  const std::string text = kD2 + "[[tool]]\nname = \"t\"\nradius_mm = 1\n[[operation]]\nname = \"o\"\n"
+                                 "part = \"end_face_gear\"\ntool = \"t\"\nchord_tolerance_mm = 0\n";
+  const auto ds = rejected(text);
+  ASSERT_FALSE(ds.empty());
+  EXPECT_EQ(ds[0].key, "operation[0].chord_tolerance_mm");
+  EXPECT_EQ(ds[0].line, 15);
 }
 
 }  // namespace

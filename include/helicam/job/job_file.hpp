@@ -8,14 +8,46 @@
 
 #include "helicam/drive/drive_design.hpp"
 #include "helicam/surface/part_faces.hpp"
+#include "helicam/toolpath/plan.hpp"
+#include "helicam/toolpath/tool.hpp"
 
 namespace helicam::job {
+
+/// A tool of table [[tool]], known to operations by its name.
+struct NamedTool {
+  std::string name;      ///< unique among the job's tools
+  toolpath::Tool tool;
+};
+
+/// Tool-axis policy as the job file names it.
+enum class AxisChoice {
+  Fixed,     ///< parallel to the part axis (4-axis)
+  LeadTilt,  ///< lead/tilt relative to the surface normal and feed direction
+  Bisector,  ///< groove bisector
+  Auto,      ///< groove bisector, tilted further by the collision checker until the tool body clears
+};
+
+/// A finishing operation of table [[operation]].
+struct Operation {
+  std::string name;                       ///< unique among the job's operations; names its output files
+  surface::PartKind part = surface::PartKind::WaveGenerator;  ///< the part it cuts
+  std::string tool;                       ///< name of a [[tool]]
+  toolpath::PlanOptions plan;             ///< strategy, tolerances, flanks, linking; the axis policy set from `axis`
+  AxisChoice axis = AxisChoice::Fixed;    ///< how the tool axis is chosen
+  double feed_mm_per_min = 600.0;         ///< cutting feed [mm/min], > 0
+  double rapid_mm_per_min = 10000.0;      ///< rapid traverse for the time estimate [mm/min], > 0
+};
 
 /// A job after reading and validation.
 struct Job {
   std::string source;          ///< the file name (or label) the job came from, as diagnostics print it
   drive::DriveDesign design;   ///< the validated design of table [design]
   surface::PartBodyOptions parts;  ///< table [parts]: body sizes, crest truncations, root clearances (defaults when absent)
+  std::vector<NamedTool> tools;    ///< tables [[tool]]
+  std::vector<Operation> operations;  ///< tables [[operation]], in file order
+
+  /// The tool an operation names (validated to exist).
+  const toolpath::Tool& tool_of(const Operation& op) const;
 };
 
 /// Parses and validates job text. `source` names it in diagnostics. Throws core::InvalidInput listing every

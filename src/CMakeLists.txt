@@ -21,7 +21,6 @@ helicam_module(job
   SOURCES job/table_reader.cpp job/job_file.cpp job/report_json.cpp job/cad_export.cpp
   PUBLIC_DEPS helicam::surface helicam::toolpath nlohmann_json::nlohmann_json
   PRIVATE_DEPS helicam::cad helicam::mesh tomlplusplus::tomlplusplus fmt::fmt)
-add_subdirectory(collision)
 add_executable(helicam cli/main.cpp cli/cmd_design.cpp cli/cmd_cad.cpp)
 target_link_libraries(helicam PRIVATE helicam::job CLI11::CLI11 spdlog::spdlog fmt::fmt)
 helicam_warnings(helicam)

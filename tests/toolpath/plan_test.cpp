@@ -142,7 +142,7 @@ TEST(Plan, ExactScallopBetweenNeighbouringPassesIsWithinTarget) {
         const Eigen::Vector3d n = f.normal(r, phi0);
         double h = 1e300;
         for (const double rp : {r1, r2}) {
-          const auto c = [&](double phi) { return f.point(rp, phi) + R * f.normal(rp, phi); };
+          const auto c = [&](double phi) -> Eigen::Vector3d { return f.point(rp, phi) + R * f.normal(rp, phi); };
           h = std::min(h, uncut_height(P, n, c, phi0 - 2.0 * R / r, phi0 + 2.0 * R / r, R));
         }
         worst = std::max(worst, h);
@@ -170,7 +170,10 @@ TEST(Plan, ExactScallopBetweenNeighbouringPassesIsWithinTarget) {
           const double u = std::clamp(t, 0.0, span);
           const std::size_t k = std::min(static_cast<std::size_t>(u), p.last_pose - p.first_pose - 1);
           const double w = u - static_cast<double>(k);
-          return Eigen::Vector3d((1 - w) * rr.path.poses[p.first_pose + k].center_mm + w * rr.path.poses[p.first_pose + k + 1].center_mm);
+          const Eigen::Vector3d a = rr.path.poses[p.first_pose + k].center_mm;
+          const Eigen::Vector3d b = rr.path.poses[p.first_pose + k + 1].center_mm;
+          Eigen::Vector3d q = a + w * (b - a);
+          return q;
         };
       };
       double rworst = 0.0;

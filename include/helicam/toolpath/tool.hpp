@@ -27,7 +27,7 @@ struct Tool {
   double neck_length_mm = 10.0;       ///< neck length above the flutes [mm], >= 0
   double shank_radius_mm = 3.0;       ///< shank radius [mm], >= neck_radius_mm
   double shank_length_mm = 30.0;      ///< visible shank length between neck and holder [mm], > 0
-  std::vector<HolderSegment> holder = {HolderSegment{}};  ///< holder pieces from the shank upward; may be empty
+  std::vector<HolderSegment> holder = std::vector<HolderSegment>(1);  ///< holder pieces from the shank upward (default: one 20 x 8 mm cylinder); may be empty
 };
 
 /// Which part of the tool a section of its envelope belongs to.

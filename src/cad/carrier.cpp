@@ -1,0 +1,333 @@
+#include "helicam/cad/carrier.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <stdexcept>
+#include <utility>
+#include <vector>
+
+#include <BRepAdaptor_Surface.hxx>
+#include <BRepAlgoAPI_Cut.hxx>
+#include <BRepBuilderAPI_Copy.hxx>
+#include <BRepBuilderAPI_MakeEdge.hxx>
+#include <BRepBuilderAPI_MakeFace.hxx>
+#include <BRepBuilderAPI_MakeWire.hxx>
+#include <BRepExtrema_DistShapeShape.hxx>
+#include <BRepGProp.hxx>
+#include <BRepMesh_IncrementalMesh.hxx>
+#include <BRepPrimAPI_MakeCylinder.hxx>
+#include <BRepPrimAPI_MakePrism.hxx>
+#include <BRep_Tool.hxx>
+#include <GProp_GProps.hxx>
+#include <GeomAbs_SurfaceType.hxx>
+#include <Poly_PolygonOnTriangulation.hxx>
+#include <Poly_Triangulation.hxx>
+#include <TopExp.hxx>
+#include <TopExp_Explorer.hxx>
+#include <TopLoc_Location.hxx>
+#include <TopTools_IndexedMapOfShape.hxx>
+#include <TopTools_ListOfShape.hxx>
+#include <TopoDS.hxx>
+#include <TopoDS_Edge.hxx>
+#include <TopoDS_Face.hxx>
+#include <TopoDS_Vertex.hxx>
+#include <gp_Ax2.hxx>
+#include <gp_Circ.hxx>
+#include <gp_Cylinder.hxx>
+#include <gp_Pln.hxx>
+#include <fmt/format.h>
+
+#include "helicam/core/error.hpp"
+#include "helicam/core/units.hpp"
+#include "occt_solid.hpp"
+
+namespace helicam::cad {
+
+std::string carrier_name() { return "carrier"; }
+
+namespace {
+
+struct Problems {
+  std::vector<core::Diagnostic> list;
+  void add(std::string key, double value, std::string message) {
+    list.push_back({"", std::move(key), 0, 0, fmt::format("{}", value), std::move(message)});
+  }
+};
+
+void check_inputs(const drive::DriveDesign& d, const CarrierOptions& o) {
+  Problems p;
+  if (!(d.z_O >= 1)) p.add("z_O", d.z_O, "the carrier needs at least one slot");
+  if (!(d.R_f_mm > 0.0 && std::isfinite(d.R_f_mm))) p.add("R_f_mm", d.R_f_mm, "must be > 0 mm");
+  if (!(d.R_a_mm > d.R_f_mm && std::isfinite(d.R_a_mm))) {
+    p.add("R_a_mm", d.R_a_mm, fmt::format("must be > R_f = {} mm", d.R_f_mm));
+  }
+  if (d.z_O >= 1 && !(d.tooth_width_rad > 0.0 && d.tooth_width_rad < drive::slot_pitch_rad(d))) {
+    p.add("tooth_width_rad", d.tooth_width_rad,
+          fmt::format("the slots must be > 0 and narrower than the slot pitch 2 pi / z_O = {} rad so that walls remain",
+                      drive::slot_pitch_rad(d)));
+  }
+  if (!(o.thickness_mm > 0.0 && std::isfinite(o.thickness_mm))) p.add("thickness_mm", o.thickness_mm, "must be > 0 mm");
+  if (!(o.inner_rim_mm > 0.0 && o.inner_rim_mm < d.R_f_mm)) {
+    p.add("inner_rim_mm", o.inner_rim_mm, fmt::format("must be > 0 mm and < R_f = {} mm", d.R_f_mm));
+  }
+  if (!(o.outer_rim_mm > 0.0 && std::isfinite(o.outer_rim_mm))) p.add("outer_rim_mm", o.outer_rim_mm, "must be > 0 mm");
+  if (!p.list.empty()) throw core::InvalidInput(p.list);
+}
+
+gp_Pnt polar(double r, double phi, double z) { return gp_Pnt(r * std::cos(phi), r * std::sin(phi), z); }
+
+/// The prism over the annular sector r in [r0, r1], phi in [a0, a1], z in [z0, z0 + height].
+TopoDS_Shape sector_prism(double r0, double r1, double a0, double a1, double z0, double height) {
+  const gp_Ax2 axis(gp_Pnt(0.0, 0.0, z0), gp::DZ(), gp::DX());
+  BRepBuilderAPI_MakeWire wire;
+  wire.Add(BRepBuilderAPI_MakeEdge(gp_Circ(axis, r0), a0, a1).Edge());
+  wire.Add(BRepBuilderAPI_MakeEdge(polar(r0, a1, z0), polar(r1, a1, z0)).Edge());
+  wire.Add(BRepBuilderAPI_MakeEdge(gp_Circ(axis, r1), a0, a1).Edge());
+  wire.Add(BRepBuilderAPI_MakeEdge(polar(r1, a0, z0), polar(r0, a0, z0)).Edge());
+  if (!wire.IsDone()) throw std::runtime_error("carrier: the slot outline does not close");
+  BRepBuilderAPI_MakeFace face(wire.Wire(), /*OnlyPlane=*/Standard_True);
+  if (!face.IsDone()) throw std::runtime_error("carrier: the slot outline makes no face");
+  return BRepPrimAPI_MakePrism(face.Face(), gp_Vec(0.0, 0.0, height)).Shape();
+}
+
+TopoDS_Shape first_solid(const TopoDS_Shape& shape) {
+  TopoDS_Shape solid;
+  int count = 0;
+  for (TopExp_Explorer e(shape, TopAbs_SOLID); e.More(); e.Next()) {
+    if (count++ == 0) solid = e.Current();
+  }
+  if (count != 1) throw std::runtime_error(fmt::format("carrier: the boolean cut gave {} solids instead of one", count));
+  return solid;
+}
+
+// --- slot walls ---------------------------------------------------------------------------------
+
+struct RadialFace {
+  TopoDS_Face face;
+  double phi = 0.0;        ///< angle of the plane's half containing the face [rad], in [0, 2 pi)
+  bool opens_wall = false; ///< outward normal toward -phi: material (a wall) follows in +phi
+};
+
+// --- mesh ---------------------------------------------------------------------------------------
+
+/// Distance from the origin to the 2-D triangle abc (0 when the origin is inside).
+double origin_distance(const gp_XY& a, const gp_XY& b, const gp_XY& c) {
+  const auto cross = [](const gp_XY& u, const gp_XY& v) { return u.X() * v.Y() - u.Y() * v.X(); };
+  const double s1 = cross(b - a, -a);
+  const double s2 = cross(c - b, -b);
+  const double s3 = cross(a - c, -c);
+  if ((s1 >= 0.0 && s2 >= 0.0 && s3 >= 0.0) || (s1 <= 0.0 && s2 <= 0.0 && s3 <= 0.0)) return 0.0;
+  const auto segment = [](const gp_XY& p, const gp_XY& q) {
+    const gp_XY d = q - p;
+    const double len2 = d.SquareModulus();
+    const double t = len2 > 0.0 ? std::clamp(-(p * d) / len2, 0.0, 1.0) : 0.0;
+    return (p + d * t).Modulus();
+  };
+  return std::min({segment(a, b), segment(b, c), segment(c, a)});
+}
+
+}  // namespace
+
+PartSolid build_carrier_solid(const drive::DriveDesign& design, const CarrierOptions& options) {
+  check_inputs(design, options);
+  const double t = options.thickness_mm;
+  const double r0 = design.R_f_mm - options.inner_rim_mm;
+  const double r1 = design.R_a_mm + options.outer_rim_mm;
+  const double half = 0.5 * design.tooth_width_rad;
+  // Tools reach past both end faces, so the cut meets no coplanar faces.
+  const double margin = std::max(1.0, t);
+
+  const TopoDS_Shape disk = BRepPrimAPI_MakeCylinder(r1, t).Shape();
+  TopTools_ListOfShape arguments;
+  arguments.Append(disk);
+  TopTools_ListOfShape tools;
+  tools.Append(BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(0.0, 0.0, -margin), gp::DZ()), r0, t + 2.0 * margin).Shape());
+  for (int k = 0; k < design.z_O; ++k) {
+    const double centre = core::two_pi * k / design.z_O;
+    tools.Append(sector_prism(design.R_f_mm, design.R_a_mm, centre - half, centre + half, -margin, t + 2.0 * margin));
+  }
+  BRepAlgoAPI_Cut cut;
+  cut.SetArguments(arguments);
+  cut.SetTools(tools);
+  cut.SetRunParallel(Standard_False);
+  cut.Build();
+  if (!cut.IsDone() || cut.HasErrors()) throw std::runtime_error("carrier: the boolean cut of the slots failed");
+
+  auto impl = std::make_unique<PartSolid::Impl>();
+  impl->shape = first_solid(cut.Shape());
+  impl->report = detail::measure_shape(impl->shape, SolidOptions{}.property_relative_tolerance);
+  return PartSolid(std::move(impl));
+}
+
+SlotWallReport measure_slot_walls(const PartSolid& carrier) {
+  const TopoDS_Shape& shape = carrier.impl().shape;
+  std::vector<RadialFace> radial;
+  // Each face as the solid uses it (with its orientation), for the outward normal.
+  for (TopExp_Explorer e(shape, TopAbs_FACE); e.More(); e.Next()) {
+    const TopoDS_Face& face = TopoDS::Face(e.Current());
+    const BRepAdaptor_Surface surface(face);
+    if (surface.GetType() != GeomAbs_Plane) continue;
+    const gp_Pln plane = surface.Plane();
+    gp_Dir normal = plane.Axis().Direction();
+    if (face.Orientation() == TopAbs_REVERSED) normal.Reverse();
+    // A radial plane contains the axis: normal perpendicular to z, and the origin on the plane.
+    if (std::abs(normal.Z()) > 1e-9 || plane.Distance(gp_Pnt(0.0, 0.0, 0.0)) > 1e-9) continue;
+    GProp_GProps props;
+    BRepGProp::SurfaceProperties(face, props);
+    const gp_Pnt c = props.CentreOfMass();
+    RadialFace f;
+    f.face = face;
+    f.phi = std::atan2(c.Y(), c.X());
+    if (f.phi < 0.0) f.phi += core::two_pi;
+    const gp_Vec e_phi(-std::sin(f.phi), std::cos(f.phi), 0.0);
+    f.opens_wall = gp_Vec(normal).Dot(e_phi) < 0.0;
+    radial.push_back(f);
+  }
+  if (radial.size() < 2 || radial.size() % 2 != 0) {
+    throw core::InvalidInput({{"", "carrier", 0, 0, fmt::format("{}", radial.size()),
+                               "the solid has no even number of radial slot faces"}});
+  }
+  std::sort(radial.begin(), radial.end(), [](const RadialFace& a, const RadialFace& b) { return a.phi < b.phi; });
+
+  SlotWallReport report;
+  report.min_chord_mm = report.min_arc_mm = std::numeric_limits<double>::infinity();
+  const std::size_t n = radial.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const RadialFace& a = radial[i];
+    const RadialFace& b = radial[(i + 1) % n];
+    if (a.opens_wall == b.opens_wall) {
+      throw core::InvalidInput({{"", "carrier", 0, 0, fmt::format("{}", a.phi),
+                                 "the radial slot faces do not alternate between slot and wall"}});
+    }
+    if (!a.opens_wall) continue;
+    BRepExtrema_DistShapeShape dist(a.face, b.face);
+    if (!dist.IsDone() || dist.NbSolution() < 1) throw std::runtime_error("carrier: no distance between wall faces");
+    const double chord = dist.Value();
+    const gp_Pnt p = dist.PointOnShape1(1);
+    const double r = std::hypot(p.X(), p.Y());
+    const double arc = 2.0 * r * std::asin(std::min(1.0, chord / (2.0 * r)));
+    ++report.walls;
+    report.min_chord_mm = std::min(report.min_chord_mm, chord);
+    report.max_chord_mm = std::max(report.max_chord_mm, chord);
+    report.min_arc_mm = std::min(report.min_arc_mm, arc);
+    report.max_arc_mm = std::max(report.max_arc_mm, arc);
+    report.radius_mm = r;
+  }
+  return report;
+}
+
+CarrierMesh carrier_mesh(const PartSolid& carrier, double chord_tolerance_mm) {
+  if (!(chord_tolerance_mm > 0.0 && std::isfinite(chord_tolerance_mm))) {
+    throw core::InvalidInput({{"", "chord_tolerance_mm", 0, 0, fmt::format("{}", chord_tolerance_mm), "must be > 0 mm"}});
+  }
+  // Mesh a deep copy: the triangulation would otherwise be stored in the caller's (shared) shape.
+  const TopoDS_Shape shape = BRepBuilderAPI_Copy(carrier.impl().shape, Standard_True, Standard_False).Shape();
+  const BRepMesh_IncrementalMesh mesher(shape, chord_tolerance_mm, /*isRelative=*/Standard_False,
+                                        /*theAngDeflection=*/0.5, /*isInParallel=*/Standard_False);
+  if (!mesher.IsDone()) throw std::runtime_error("carrier: BRepMesh_IncrementalMesh failed");
+
+  CarrierMesh out;
+  out.chord_tolerance_mm = chord_tolerance_mm;
+  TopTools_IndexedMapOfShape vertices;
+  TopTools_IndexedMapOfShape edges;
+  TopExp::MapShapes(shape, TopAbs_VERTEX, vertices);
+  TopExp::MapShapes(shape, TopAbs_EDGE, edges);
+  std::vector<int> vertex_id(static_cast<std::size_t>(vertices.Extent()) + 1, -1);
+  std::vector<std::vector<int>> edge_nodes(static_cast<std::size_t>(edges.Extent()) + 1);
+  auto& points = out.mesh.vertices;
+  const auto add_point = [&points](const gp_Pnt& p) {
+    points.emplace_back(p.X(), p.Y(), p.Z());
+    return static_cast<int>(points.size()) - 1;
+  };
+
+  for (TopExp_Explorer fe(shape, TopAbs_FACE); fe.More(); fe.Next()) {
+    const TopoDS_Face& face = TopoDS::Face(fe.Current());
+    ++out.faces;
+    TopLoc_Location loc;
+    const Handle(Poly_Triangulation) tri = BRep_Tool::Triangulation(face, loc);
+    if (tri.IsNull()) throw std::runtime_error(fmt::format("carrier: face {} was left without a triangulation", out.faces));
+    const gp_Trsf trsf = loc.Transformation();
+    const auto node = [&](int i) { return tri->Node(i).Transformed(trsf); };
+
+    // Nodes on the face's edges take the ids of the edge's discretization, shared with the neighbour face.
+    std::vector<int> local(static_cast<std::size_t>(tri->NbNodes()) + 1, -1);
+    for (TopExp_Explorer ee(face, TopAbs_EDGE); ee.More(); ee.Next()) {
+      const TopoDS_Edge& edge = TopoDS::Edge(ee.Current());
+      const Handle(Poly_PolygonOnTriangulation) poly = BRep_Tool::PolygonOnTriangulation(edge, tri, loc);
+      if (poly.IsNull()) throw std::runtime_error("carrier: an edge was left without its discretization");
+      const int n = poly->NbNodes();
+      std::vector<int>& ids = edge_nodes[static_cast<std::size_t>(edges.FindIndex(edge))];
+      if (ids.empty()) {
+        ids.assign(static_cast<std::size_t>(n), -1);
+        TopoDS_Vertex first;
+        TopoDS_Vertex last;
+        TopExp::Vertices(TopoDS::Edge(edge.Oriented(TopAbs_FORWARD)), first, last);
+        for (int j = 0; j < n; ++j) {
+          const bool end = j == 0 || j == n - 1;
+          if (end) {
+            int& v = vertex_id[static_cast<std::size_t>(vertices.FindIndex(j == 0 ? first : last))];
+            if (v < 0) v = add_point(node(poly->Node(j + 1)));
+            ids[static_cast<std::size_t>(j)] = v;
+          } else {
+            ids[static_cast<std::size_t>(j)] = add_point(node(poly->Node(j + 1)));
+          }
+        }
+      } else if (static_cast<int>(ids.size()) != n) {
+        throw std::runtime_error("carrier: two faces discretize a shared edge differently");
+      }
+      for (int j = 0; j < n; ++j) {
+        int& slot = local[static_cast<std::size_t>(poly->Node(j + 1))];
+        if (slot < 0) slot = ids[static_cast<std::size_t>(j)];
+      }
+    }
+    for (int i = 1; i <= tri->NbNodes(); ++i) {
+      if (local[static_cast<std::size_t>(i)] < 0) local[static_cast<std::size_t>(i)] = add_point(node(i));
+    }
+
+    const BRepAdaptor_Surface surface(face);
+    const GeomAbs_SurfaceType type = surface.GetType();
+    if (type != GeomAbs_Plane && type != GeomAbs_Cylinder) {
+      throw core::InvalidInput({{"", "carrier", 0, 0, fmt::format("face {}", out.faces),
+                                 "carrier_mesh handles planes and cylinders only"}});
+    }
+    if (type == GeomAbs_Cylinder) {
+      GProp_GProps props;
+      BRepGProp::SurfaceProperties(face, props);
+      out.cylinder_area_mm2 += props.Mass();
+    }
+    const bool reversed = face.Orientation() == TopAbs_REVERSED;
+    for (int i = 1; i <= tri->NbTriangles(); ++i) {
+      int a = 0;
+      int b = 0;
+      int c = 0;
+      tri->Triangle(i).Get(a, b, c);
+      if (reversed) std::swap(b, c);
+      out.mesh.triangles.push_back({local[static_cast<std::size_t>(a)], local[static_cast<std::size_t>(b)],
+                                    local[static_cast<std::size_t>(c)]});
+      // Deviation of the flat triangle from its exact face.
+      const std::array<gp_Pnt, 3> p = {node(a), node(b), node(c)};
+      double deviation = 0.0;
+      if (type == GeomAbs_Plane) {
+        const gp_Pln plane = surface.Plane();
+        for (const gp_Pnt& q : p) deviation = std::max(deviation, plane.Distance(q));
+      } else {
+        const gp_Cylinder cyl = surface.Cylinder();
+        const gp_Ax3& frame = cyl.Position();
+        std::array<gp_XY, 3> xy;
+        for (std::size_t k = 0; k < 3; ++k) {
+          const gp_Vec v(frame.Location(), p[k]);
+          xy[k] = gp_XY(v.Dot(gp_Vec(frame.XDirection())), v.Dot(gp_Vec(frame.YDirection())));
+          deviation = std::max(deviation, xy[k].Modulus() - cyl.Radius());  // radius is convex: outside at vertices only
+        }
+        deviation = std::max(deviation, cyl.Radius() - origin_distance(xy[0], xy[1], xy[2]));
+      }
+      out.max_deviation_mm = std::max(out.max_deviation_mm, deviation);
+    }
+  }
+  return out;
+}
+
+}  // namespace helicam::cad

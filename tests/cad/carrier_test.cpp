@@ -1,0 +1,234 @@
+// The carrier (slot wheel): a valid closed solid with the closed-form volume and area, walls of the
+// design's thickness, a STEP round trip, and a watertight outward mesh within the cylinder sagitta.
+
+#include "helicam/cad/carrier.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <iterator>
+#include <iomanip>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cad_test_support.hpp"
+#include "helicam/cad/step_file.hpp"
+#include "helicam/core/error.hpp"
+#include "helicam/core/units.hpp"
+#include "helicam/mesh/mesh_check.hpp"
+
+namespace {
+
+using helicam::cad::build_carrier_solid;
+using helicam::cad::carrier_mesh;
+using helicam::cad::carrier_name;
+using helicam::cad::CarrierOptions;
+namespace cad = helicam::cad;
+namespace core = helicam::core;
+namespace drive = helicam::drive;
+namespace test = helicam::test;
+namespace fs = std::filesystem;
+
+constexpr double kRelative = 1e-9;
+
+std::string sci(double x) {
+  std::ostringstream s;
+  s << std::scientific << std::setprecision(3) << x;
+  return s.str();
+}
+
+/// The closed form of the carrier: ring minus z_O annular sectors, and every face's area.
+struct Exact {
+  double volume_mm3 = 0.0;
+  double area_mm2 = 0.0;
+  double cylinder_area_mm2 = 0.0;
+};
+
+Exact exact(const drive::DriveDesign& d, const CarrierOptions& o) {
+  const double t = o.thickness_mm;
+  const double r0 = d.R_f_mm - o.inner_rim_mm;
+  const double r1 = d.R_a_mm + o.outer_rim_mm;
+  const double w = d.tooth_width_rad;
+  const double z = d.z_O;
+  const double end_face = core::pi * (r1 * r1 - r0 * r0) - z * 0.5 * w * (d.R_a_mm * d.R_a_mm - d.R_f_mm * d.R_f_mm);
+  Exact e;
+  e.volume_mm3 = t * end_face;
+  const double rims = core::two_pi * (r0 + r1) * t;           // inner and outer rim cylinders
+  const double slot_cylinders = z * w * (d.R_f_mm + d.R_a_mm) * t;  // each slot's inner and outer face
+  const double slot_planes = z * 2.0 * (d.R_a_mm - d.R_f_mm) * t;   // each slot's two radial faces
+  e.cylinder_area_mm2 = rims + slot_cylinders;
+  e.area_mm2 = 2.0 * end_face + rims + slot_cylinders + slot_planes;
+  return e;
+}
+
+struct Case {
+  const char* label;
+  drive::DriveDesign (*design)();
+  CarrierOptions options;
+};
+
+const Case kCases[] = {
+    {"d2", &test::d2, {}},
+    {"d2_literal", &test::d2_literal, {}},
+    {"d1_thin_wide_rims", &test::d1, {2.5, 12.0, 0.5}},
+};
+
+class Carrier : public ::testing::TestWithParam<Case> {};
+
+TEST_P(Carrier, IsValidClosedAndExact) {
+  const Case& c = GetParam();
+  const drive::DriveDesign d = c.design();
+  const auto solid = build_carrier_solid(d, c.options);
+  const cad::SolidReport& r = solid.report();
+  EXPECT_TRUE(r.valid);
+  EXPECT_TRUE(r.closed);
+  // Top, bottom, two rim cylinders, and per slot two radial planes and two cylinders.
+  EXPECT_EQ(r.faces, 4 + 4 * d.z_O);
+  EXPECT_EQ(r.max_fit_error_mm, 0.0);
+  const Exact e = exact(d, c.options);
+  EXPECT_NEAR(r.volume_mm3 / e.volume_mm3 - 1.0, 0.0, kRelative) << "volume " << r.volume_mm3 << " exact " << e.volume_mm3;
+  EXPECT_NEAR(r.area_mm2 / e.area_mm2 - 1.0, 0.0, kRelative) << "area " << r.area_mm2 << " exact " << e.area_mm2;
+  EXPECT_LE(r.max_tolerance_mm, 1e-6);
+  RecordProperty("faces", r.faces);
+  RecordProperty("volume_rel_error", sci(r.volume_mm3 / e.volume_mm3 - 1.0));
+  RecordProperty("area_rel_error", sci(r.area_mm2 / e.area_mm2 - 1.0));
+}
+
+TEST_P(Carrier, SlotWallsAreTheDesignsAtTheInnerRadius) {
+  const Case& c = GetParam();
+  const drive::DriveDesign d = c.design();
+  const auto solid = build_carrier_solid(d, c.options);
+  const cad::SlotWallReport walls = cad::measure_slot_walls(solid);
+  EXPECT_EQ(walls.walls, d.z_O);
+  EXPECT_NEAR(walls.radius_mm, d.R_f_mm, 1e-9);
+  const double wall = drive::slot_wall_mm(d, d.R_f_mm);
+  EXPECT_NEAR(walls.min_arc_mm, wall, 1e-9);
+  EXPECT_NEAR(walls.max_arc_mm, wall, 1e-9);
+  const double chord = 2.0 * d.R_f_mm * std::sin(0.5 * (drive::slot_pitch_rad(d) - d.tooth_width_rad));
+  EXPECT_NEAR(walls.min_chord_mm, chord, 1e-9);
+  EXPECT_NEAR(walls.max_chord_mm, chord, 1e-9);
+}
+
+TEST_P(Carrier, StepRoundTripKeepsTheSolid) {
+  const Case& c = GetParam();
+  const drive::DriveDesign d = c.design();
+  const auto solid = build_carrier_solid(d, c.options);
+  const test::TempDir dir(std::string("carrier_") + c.label);
+  const fs::path path = dir.path() / (carrier_name() + ".step");
+  cad::write_step(solid, path, carrier_name());
+  const cad::StepContents back = cad::read_step(path);
+  EXPECT_EQ(back.product_name, "carrier");
+  EXPECT_EQ(back.solids, 1);
+  EXPECT_TRUE(back.report.valid);
+  EXPECT_TRUE(back.report.closed);
+  EXPECT_EQ(back.report.faces, solid.report().faces);
+  const Exact e = exact(d, c.options);
+  EXPECT_NEAR(back.report.volume_mm3 / e.volume_mm3 - 1.0, 0.0, kRelative);
+  EXPECT_NEAR(back.report.area_mm2 / e.area_mm2 - 1.0, 0.0, kRelative);
+
+  // Exact surfaces in the file: planes and cylinders, no fitted surface (OCCT writes some pcurves as 2-D B-splines).
+  std::ifstream in(path);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("CYLINDRICAL_SURFACE"), std::string::npos);
+  EXPECT_EQ(text.find("B_SPLINE_SURFACE"), std::string::npos);
+
+  // An outside reader (FreeCAD, same OCCT) once, for D2.
+  if (std::string(c.label) != "d2") return;
+  const test::Captured fc = test::capture("cd '" + dir.path().string() +
+                                          "' && freecadcmd -c \"import Part; s = Part.read('carrier.step'); "
+                                          "print('HELICAM', s.isValid(), repr(s.Volume), repr(s.Area))\"");
+  const auto at = fc.output.find("HELICAM ");
+  ASSERT_TRUE(fc.exit_code == 0 && at != std::string::npos) << fc.output;
+  std::istringstream line(fc.output.substr(at + 8));
+  std::string valid;
+  double volume = 0.0;
+  double area = 0.0;
+  line >> valid >> volume >> area;
+  EXPECT_EQ(valid, "True") << fc.output;
+  EXPECT_NEAR(volume / e.volume_mm3 - 1.0, 0.0, kRelative) << fc.output;
+  EXPECT_NEAR(area / e.area_mm2 - 1.0, 0.0, kRelative) << fc.output;
+}
+
+TEST_P(Carrier, MeshIsClosedOutwardAndWithinTheSagitta) {
+  const Case& c = GetParam();
+  const drive::DriveDesign d = c.design();
+  const auto solid = build_carrier_solid(d, c.options);
+  const Exact e = exact(d, c.options);
+  for (const double tol : {1e-2, 1e-3}) {
+    SCOPED_TRACE(tol);
+    const cad::CarrierMesh m = carrier_mesh(solid, tol);
+    EXPECT_EQ(m.faces, solid.report().faces);
+    EXPECT_GT(m.max_deviation_mm, 0.0);
+    EXPECT_LE(m.max_deviation_mm, tol);
+    EXPECT_NEAR(m.cylinder_area_mm2 / e.cylinder_area_mm2 - 1.0, 0.0, kRelative);
+    const helicam::mesh::MeshCheck check = helicam::mesh::check_mesh(m.mesh);
+    EXPECT_TRUE(check.ok()) << "border edges " << check.border_edges << ", degenerate " << check.degenerate_triangles;
+    EXPECT_EQ(check.connected_components, 1u);
+    // Chords replace arcs on the cylinders only: the volume moves by less than their area times the sagitta.
+    EXPECT_LE(std::abs(check.volume_mm3 - e.volume_mm3), e.cylinder_area_mm2 * m.max_deviation_mm);
+    EXPECT_LE(check.area_mm2, e.area_mm2 * (1.0 + 1e-12));  // inscribed chords are shorter than arcs
+    const std::string suffix = tol == 1e-3 ? "_1um" : "_10um";
+    RecordProperty("triangles" + suffix, static_cast<int>(m.triangle_count()));
+    RecordProperty("deviation_mm" + suffix, sci(m.max_deviation_mm));
+    RecordProperty("volume_error_mm3" + suffix, sci(check.volume_mm3 - e.volume_mm3));
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Designs, Carrier, ::testing::ValuesIn(kCases),
+                         [](const ::testing::TestParamInfo<Case>& p) { return std::string(p.param.label); });
+
+TEST(Carrier, MeshingLeavesTheSolidAlone) {
+  const auto solid = build_carrier_solid(test::d2());
+  const double volume = solid.report().volume_mm3;
+  const cad::CarrierMesh coarse = carrier_mesh(solid, 1e-2);
+  const cad::CarrierMesh fine = carrier_mesh(solid, 1e-3);  // not limited by the coarse mesh stored before
+  EXPECT_GT(fine.triangle_count(), coarse.triangle_count());
+  EXPECT_EQ(solid.report().volume_mm3, volume);
+}
+
+TEST(Carrier, Name) { EXPECT_EQ(carrier_name(), "carrier"); }
+
+/// The keys of every problem a call reports.
+template <typename F>
+std::vector<std::string> problem_keys(F&& call) {
+  try {
+    call();
+  } catch (const core::InvalidInput& e) {
+    std::vector<std::string> keys;
+    for (const auto& p : e.diagnostics()) keys.push_back(p.key);
+    return keys;
+  }
+  return {};
+}
+
+TEST(Carrier, BadOptionsNameTheKey) {
+  const drive::DriveDesign d = test::d2();
+  using Keys = std::vector<std::string>;
+  EXPECT_EQ(problem_keys([&] { build_carrier_solid(d, {0.0, 3.0, 3.0}); }), Keys{"thickness_mm"});
+  EXPECT_EQ(problem_keys([&] { build_carrier_solid(d, {-1.0, 3.0, 3.0}); }), Keys{"thickness_mm"});
+  EXPECT_EQ(problem_keys([&] { build_carrier_solid(d, {10.0, 0.0, 3.0}); }), Keys{"inner_rim_mm"});
+  EXPECT_EQ(problem_keys([&] { build_carrier_solid(d, {10.0, 30.0, 3.0}); }), Keys{"inner_rim_mm"});  // = R_f
+  EXPECT_EQ(problem_keys([&] { build_carrier_solid(d, {10.0, 3.0, -2.0}); }), Keys{"outer_rim_mm"});
+  EXPECT_EQ(problem_keys([&] { build_carrier_solid(d, {10.0, 3.0, std::nan("")}); }), Keys{"outer_rim_mm"});
+  // All problems at once.
+  EXPECT_EQ(problem_keys([&] { build_carrier_solid(d, {0.0, 31.0, 0.0}); }),
+            (Keys{"thickness_mm", "inner_rim_mm", "outer_rim_mm"}));
+  // The message names the allowed range.
+  try {
+    build_carrier_solid(d, {10.0, 35.0, 3.0});
+    ADD_FAILURE() << "no exception";
+  } catch (const core::InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("R_f"), std::string::npos) << e.what();
+  }
+  // A hand-made design whose teeth fill the slot pitch leaves no walls.
+  drive::DriveDesign no_walls = d;
+  no_walls.tooth_width_rad = drive::slot_pitch_rad(d);
+  EXPECT_EQ(problem_keys([&] { build_carrier_solid(no_walls); }), Keys{"tooth_width_rad"});
+
+  const auto solid = build_carrier_solid(d);
+  EXPECT_EQ(problem_keys([&] { carrier_mesh(solid, 0.0); }), Keys{"chord_tolerance_mm"});
+}
+
+}  // namespace

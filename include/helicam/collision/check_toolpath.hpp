@@ -1,0 +1,72 @@
+#pragma once
+/// \file Checking a whole toolpath: every pose exactly, and the motion between consecutive poses at sample
+/// spacings derived from the tolerances so that what the sampling can miss is bounded.
+///
+/// Ball along a move. Let c(t) be the ball centre, t* where its exact distance d to the part is smallest
+/// and p* the part point at that distance. Then t* also minimises |c(t) - p*|, so (c* - p*) is normal to
+/// the motion there and a sample c_k at distance s/2 from c* has d(c_k) <= sqrt(d*^2 + s^2/4). With
+/// t = gouge_tolerance_mm, m = motion_miss_mm and the sample spacing
+///     s = 2 sqrt(m (2 (R - t) - m)),
+/// every motion whose ball comes deeper than t + m below the surface has a sample deeper than t: it is
+/// reported (first order in the helix curvature for screw moves, whose chords bend by < s^2 / (8 rho)).
+/// Bodies along a move. Samples are also close enough that no body point moves more than
+/// 2 body_motion_miss_mm between them; distances are 1-Lipschitz, so a body clearance between samples is
+/// at most body_motion_miss_mm smaller than the smaller one of its neighbouring samples.
+/// Linear moves interpolate the axis on the great circle; screw moves are sampled with
+/// toolpath::sample_screw.
+
+#include <vector>
+
+#include "helicam/collision/gouge_checker.hpp"
+#include "helicam/collision/gouge_report.hpp"
+#include "helicam/core/error.hpp"
+#include "helicam/toolpath/tool.hpp"
+#include "helicam/toolpath/toolpath.hpp"
+
+namespace helicam::collision {
+
+struct CheckOptions {
+  /// A cutting part (ball, flute) may reach this far below the exact surface before it is a gouge [mm], > 0.
+  double gouge_tolerance_mm = 0.5e-3;
+  /// Gap the non-cutting bodies (neck, shank, holder) must keep to the part, and every body to the obstacles [mm], >= 0.
+  double clearance_mm = 0.1;
+  /// Ball gouges between motion samples deeper than gouge_tolerance_mm plus this are never missed [mm], > 0; sets the ball spacing.
+  double motion_miss_mm = 0.5e-3;
+  /// A body clearance between motion samples is at most this much smaller than at the samples [mm], > 0.
+  double body_motion_miss_mm = 0.01;
+  /// Cone sections are split into pieces whose radius changes by at most this; each piece is checked with its largest radius [mm], > 0.
+  double cone_step_mm = 0.05;
+  /// Clearances are measured up to the required one plus this; larger ones are only known to be larger [mm], >= 0.
+  double clearance_report_range_mm = 1.0;
+  /// Check the motion between consecutive poses, not only the poses.
+  bool check_motion = true;
+  /// Check flute, neck, shank and holder; false: the ball only.
+  bool check_bodies = true;
+};
+
+/// Problems with the options; key = the field name ("gouge_tolerance_mm", ...), no file.
+std::vector<core::Diagnostic> validate(const CheckOptions& options);
+
+/// Every event of one tool position (exact ball check, body checks), with the clearance of each body.
+struct PositionCheck {
+  std::vector<GougeEvent> events;             ///< pose index and move fields left at their defaults
+  std::vector<BodyClearance> part_clearance;  ///< per body of the tool
+  std::vector<BodyClearance> obstacle_clearance;
+};
+
+/// Checks the tool at one pose: ball gouge from the exact distance of its centre (a ball touching its
+/// contact point at exactly R is clear), flute with the gouge tolerance, neck/shank/holder with the
+/// clearance. Throws core::InvalidInput for bad options or tool (keys prefixed "tool.").
+PositionCheck check_pose(const GougeChecker& checker, const toolpath::Pose& pose, const toolpath::Tool& tool,
+                         const CheckOptions& options = {});
+
+/// Checks every pose and the motion between consecutive poses (see the file comment for the spacing).
+/// Throws core::InvalidInput for bad options, an invalid tool (keys "tool.<field>") or a path planned for a
+/// different ball radius ("tool.radius_mm"). Gouges and collisions are events in the report, never exceptions.
+GougeReport check_toolpath(const GougeChecker& checker, const toolpath::Toolpath& path, const toolpath::Tool& tool,
+                           const CheckOptions& options = {});
+
+/// Ball-centre spacing of the motion samples for ball radius R (formula in the file comment) [mm].
+double ball_sample_spacing_mm(double ball_radius_mm, const CheckOptions& options);
+
+}  // namespace helicam::collision

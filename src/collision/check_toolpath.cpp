@@ -1,0 +1,394 @@
+#include "helicam/collision/check_toolpath.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <string>
+
+#include <Eigen/Geometry>
+#include <fmt/format.h>
+
+#include "evaluator.hpp"
+
+namespace helicam::collision {
+
+namespace {
+
+using toolpath::Pose;
+using toolpath::ToolPart;
+using Vec = Eigen::Vector3d;
+
+core::Diagnostic problem(const std::string& key, double value, const std::string& message) {
+  core::Diagnostic d;
+  d.key = key;
+  d.value = fmt::format("{}", value);
+  d.message = message;
+  return d;
+}
+
+constexpr std::size_t kBodies = 5;
+std::size_t slot(ToolPart p) { return static_cast<std::size_t>(p); }
+
+/// Keeps the smaller clearance.
+void merge(BodyClearance& into, const BodyClearance& c, std::size_t pose, bool on_move, double parameter) {
+  if (c.min_clearance_mm < into.min_clearance_mm) {
+    into.min_clearance_mm = c.min_clearance_mm;
+    into.measured = c.measured;
+    into.pose = pose;
+    into.on_move = on_move;
+    into.move_parameter = parameter;
+  }
+}
+
+/// Tool axis interpolated on the great circle from a to b at fraction t.
+Vec slerp_axis(const Vec& a, const Vec& b, double t) {
+  const double c = std::clamp(a.dot(b), -1.0, 1.0);
+  const double angle = std::acos(c);
+  if (angle < 1e-12) return a;
+  const double s = std::sin(angle);
+  return ((std::sin((1.0 - t) * angle) / s) * a + (std::sin(t * angle) / s) * b).normalized();
+}
+
+double axis_angle(const Vec& a, const Vec& b) { return std::acos(std::clamp(a.dot(b), -1.0, 1.0)); }
+
+}  // namespace
+
+std::vector<core::Diagnostic> validate(const CheckOptions& o) {
+  std::vector<core::Diagnostic> out;
+  if (!(o.gouge_tolerance_mm > 0.0) || !std::isfinite(o.gouge_tolerance_mm)) {
+    out.push_back(problem("gouge_tolerance_mm", o.gouge_tolerance_mm, "must be a finite length > 0 [mm]"));
+  }
+  if (!(o.clearance_mm >= 0.0) || !std::isfinite(o.clearance_mm)) {
+    out.push_back(problem("clearance_mm", o.clearance_mm, "must be a finite length >= 0 [mm]"));
+  }
+  if (!(o.motion_miss_mm > 0.0) || !std::isfinite(o.motion_miss_mm)) {
+    out.push_back(problem("motion_miss_mm", o.motion_miss_mm, "must be a finite length > 0 [mm]"));
+  }
+  if (!(o.body_motion_miss_mm > 0.0) || !std::isfinite(o.body_motion_miss_mm)) {
+    out.push_back(problem("body_motion_miss_mm", o.body_motion_miss_mm, "must be a finite length > 0 [mm]"));
+  }
+  if (!(o.cone_step_mm > 0.0) || !std::isfinite(o.cone_step_mm)) {
+    out.push_back(problem("cone_step_mm", o.cone_step_mm, "must be a finite length > 0 [mm]"));
+  }
+  if (!(o.clearance_report_range_mm >= 0.0) || !std::isfinite(o.clearance_report_range_mm)) {
+    out.push_back(problem("clearance_report_range_mm", o.clearance_report_range_mm, "must be a finite length >= 0 [mm]"));
+  }
+  return out;
+}
+
+double ball_sample_spacing_mm(double R, const CheckOptions& o) {
+  const double m = o.motion_miss_mm;
+  const double reach = std::max(R - o.gouge_tolerance_mm, 0.5 * m);
+  return 2.0 * std::sqrt(std::max(m * (2.0 * reach - m), m * m));
+}
+
+namespace detail {
+
+Evaluator::Evaluator(const GougeChecker& checker, const toolpath::Tool& tool, const CheckOptions& options)
+    : checker_(&checker), options_(options), radius_(tool.radius_mm) {
+  std::vector<core::Diagnostic> problems = validate(options);
+  for (core::Diagnostic d : toolpath::validate(tool)) {
+    d.key = "tool." + d.key;
+    problems.push_back(std::move(d));
+  }
+  if (!problems.empty()) throw core::InvalidInput(problems);
+  pieces_ = body_pieces(tool, options.cone_step_mm, options.clearance_mm + options.clearance_report_range_mm);
+  bodies_.push_back(ToolPart::Ball);
+  for (const BodyPiece& p : pieces_) {
+    if (std::find(bodies_.begin(), bodies_.end(), p.part) == bodies_.end()) bodies_.push_back(p.part);
+    lever_ = std::max(lever_, p.z_end_mm - radius_);
+  }
+}
+
+PositionCheck Evaluator::evaluate(const Pose& pose) const {
+  const GougeChecker& ck = *checker_;
+  const double tol = options_.gouge_tolerance_mm;
+  const double range = options_.clearance_report_range_mm;
+  const double eps = ck.mesh_deviation_mm();
+  const bool obstacles = ck.obstacle_count() > 0;
+
+  std::array<BodyClearance, kBodies> part_c;
+  std::array<BodyClearance, kBodies> obst_c;
+  std::array<std::optional<GougeEvent>, kBodies> part_e;
+  std::array<std::optional<GougeEvent>, kBodies> obst_e;
+  for (std::size_t i = 0; i < kBodies; ++i) {
+    part_c[i].body = obst_c[i].body = static_cast<ToolPart>(i);
+  }
+  const auto keep = [](std::optional<GougeEvent>& slot_event, const GougeEvent& e) {
+    if (!slot_event || e.depth_mm > slot_event->depth_mm) slot_event = e;
+  };
+
+  // Ball: exact distance of the centre to the part. At its own contact the distance is R, not less.
+  const Vec& c = pose.center_mm;
+  {
+    PartDistance d = ck.distance_to_part(c, radius_ + range);
+    if (!d.found && ck.inside_part(c)) d = ck.distance_to_part(c);
+    BodyClearance& bc = part_c[slot(ToolPart::Ball)];
+    if (d.found) {
+      const double clearance = d.signed_distance_mm - radius_;
+      bc.measured = true;
+      bc.min_clearance_mm = clearance;
+      if (-clearance > tol) {
+        GougeEvent e;
+        e.kind = EventKind::Gouge;
+        e.body = ToolPart::Ball;
+        e.face = d.face;
+        e.depth_mm = -clearance;
+        e.location_mm = d.point_mm;
+        e.tool_point_mm = c;
+        keep(part_e[slot(ToolPart::Ball)], e);
+      }
+    } else {
+      bc.min_clearance_mm = range;
+    }
+    if (obstacles) {
+      const double need = radius_ + options_.clearance_mm;
+      const SegmentDistance s = ck.segment_distance_to_obstacles(c, c, need + range);
+      BodyClearance& oc = obst_c[slot(ToolPart::Ball)];
+      oc.min_clearance_mm = s.found ? s.distance_mm - radius_ : options_.clearance_mm + range;
+      oc.measured = s.found;
+      if (s.found && s.distance_mm < need) {
+        GougeEvent e;
+        e.kind = EventKind::Collision;
+        e.body = ToolPart::Ball;
+        e.obstacle = ck.obstacle_label(s.obstacle);
+        e.depth_mm = radius_ - s.distance_mm;
+        e.required_clearance_mm = options_.clearance_mm;
+        e.location_mm = s.mesh_point_mm;
+        e.tool_point_mm = s.segment_point_mm;
+        keep(obst_e[slot(ToolPart::Ball)], e);
+      }
+    }
+  }
+
+  if (options_.check_bodies) {
+    for (const BodyPiece& p : pieces_) {
+      const Vec a = piece_point(pose, radius_, p.z_begin_mm);
+      const Vec b = piece_point(pose, radius_, p.z_end_mm);
+      const std::size_t k = slot(p.part);
+      // Against the part (mesh): the flute with the gouge tolerance, the others with the clearance; both
+      // made safe against the mesh deviation eps (the exact surface lies within eps of the mesh).
+      const double need = p.cutting ? -tol : options_.clearance_mm;
+      const SegmentDistance s = ck.segment_distance_to_part(a, b, p.radius_mm + eps + std::max(need, 0.0) + range,
+                                                             p.extend_below_mm, p.extend_above_mm);
+      if (s.found) {
+        const double clearance = p.cutting ? s.distance_mm + eps - p.radius_mm : s.distance_mm - eps - p.radius_mm;
+        if (clearance < part_c[k].min_clearance_mm) {
+          part_c[k].min_clearance_mm = clearance;
+          part_c[k].measured = true;
+        }
+        if (clearance < need) {
+          GougeEvent e;
+          e.kind = p.cutting ? EventKind::Gouge : EventKind::Collision;
+          e.body = p.part;
+          e.holder_index = p.holder_index;
+          e.face = s.face;
+          e.depth_mm = -clearance;
+          e.required_clearance_mm = p.cutting ? 0.0 : options_.clearance_mm;
+          e.location_mm = s.mesh_point_mm;
+          e.tool_point_mm = s.segment_point_mm;
+          keep(part_e[k], e);
+        }
+      } else if (!part_c[k].measured) {
+        part_c[k].min_clearance_mm = std::min(part_c[k].min_clearance_mm, std::max(need, 0.0) + range);
+      }
+      if (obstacles) {
+        const double o_need = options_.clearance_mm;
+        const SegmentDistance so = ck.segment_distance_to_obstacles(a, b, p.radius_mm + o_need + range,
+                                                                     p.extend_below_mm, p.extend_above_mm);
+        if (so.found) {
+          const double clearance = so.distance_mm - p.radius_mm;
+          if (clearance < obst_c[k].min_clearance_mm) {
+            obst_c[k].min_clearance_mm = clearance;
+            obst_c[k].measured = true;
+          }
+          if (clearance < o_need) {
+            GougeEvent e;
+            e.kind = EventKind::Collision;
+            e.body = p.part;
+            e.holder_index = p.holder_index;
+            e.obstacle = ck.obstacle_label(so.obstacle);
+            e.depth_mm = -clearance;
+            e.required_clearance_mm = o_need;
+            e.location_mm = so.mesh_point_mm;
+            e.tool_point_mm = so.segment_point_mm;
+            keep(obst_e[k], e);
+          }
+        } else if (!obst_c[k].measured) {
+          obst_c[k].min_clearance_mm = std::min(obst_c[k].min_clearance_mm, o_need + range);
+        }
+      }
+    }
+  }
+
+  PositionCheck out;
+  for (const ToolPart body : bodies_) {
+    const std::size_t k = slot(body);
+    if (body != ToolPart::Ball && !options_.check_bodies) continue;
+    if (part_e[k]) out.events.push_back(*part_e[k]);
+    if (obst_e[k]) out.events.push_back(*obst_e[k]);
+    out.part_clearance.push_back(part_c[k]);
+    if (obstacles) out.obstacle_clearance.push_back(obst_c[k]);
+  }
+  return out;
+}
+
+bool Evaluator::clear(const Pose& pose) const {
+  const GougeChecker& ck = *checker_;
+  const double tol = options_.gouge_tolerance_mm;
+  const double eps = ck.mesh_deviation_mm();
+  const Vec& c = pose.center_mm;
+  const PartDistance d = ck.distance_to_part(c, radius_ - tol);
+  if (d.found || ck.inside_part(c)) return false;
+  if (ck.segment_near_obstacles(c, c, radius_ + options_.clearance_mm)) return false;
+  if (!options_.check_bodies) return true;
+  for (const BodyPiece& p : pieces_) {
+    const Vec a = piece_point(pose, radius_, p.z_begin_mm);
+    const Vec b = piece_point(pose, radius_, p.z_end_mm);
+    const double reach = p.cutting ? p.radius_mm - eps - tol : p.radius_mm + eps + options_.clearance_mm;
+    if (ck.segment_near_part(a, b, reach, p.extend_below_mm, p.extend_above_mm)) return false;
+    if (ck.segment_near_obstacles(a, b, p.radius_mm + options_.clearance_mm, p.extend_below_mm, p.extend_above_mm)) {
+      return false;
+    }
+  }
+  return true;
+}
+
+double Evaluator::body_clearance(const Pose& pose) const {
+  const GougeChecker& ck = *checker_;
+  const double eps = ck.mesh_deviation_mm();
+  const double cap = options_.clearance_mm + options_.clearance_report_range_mm;
+  double best = cap;
+  const Vec& c = pose.center_mm;
+  if (ck.obstacle_count() > 0) {
+    const SegmentDistance s = ck.segment_distance_to_obstacles(c, c, radius_ + best);
+    if (s.found) best = std::min(best, s.distance_mm - radius_);
+  }
+  for (const BodyPiece& p : pieces_) {
+    const Vec a = piece_point(pose, radius_, p.z_begin_mm);
+    const Vec b = piece_point(pose, radius_, p.z_end_mm);
+    if (!p.cutting) {
+      const SegmentDistance s = ck.segment_distance_to_part(a, b, p.radius_mm + eps + std::max(best, 0.0),
+                                                            p.extend_below_mm, p.extend_above_mm);
+      if (s.found) best = std::min(best, s.distance_mm - eps - p.radius_mm);
+    }
+    if (ck.obstacle_count() > 0) {
+      const SegmentDistance s = ck.segment_distance_to_obstacles(a, b, p.radius_mm + std::max(best, 0.0),
+                                                                 p.extend_below_mm, p.extend_above_mm);
+      if (s.found) best = std::min(best, s.distance_mm - p.radius_mm);
+    }
+  }
+  return best;
+}
+
+}  // namespace detail
+
+PositionCheck check_pose(const GougeChecker& checker, const Pose& pose, const toolpath::Tool& tool,
+                         const CheckOptions& options) {
+  return detail::Evaluator(checker, tool, options).evaluate(pose);
+}
+
+GougeReport check_toolpath(const GougeChecker& checker, const toolpath::Toolpath& path, const toolpath::Tool& tool,
+                           const CheckOptions& options) {
+  const detail::Evaluator ev(checker, tool, options);
+  if (path.ball_radius_mm > 0.0 && std::abs(path.ball_radius_mm - tool.radius_mm) > 1e-9) {
+    throw core::InvalidInput({problem("tool.radius_mm", tool.radius_mm,
+                                      fmt::format("the toolpath was planned for a ball of radius {} mm", path.ball_radius_mm))});
+  }
+  if (!path.poses.empty() && path.moves.size() + 1 != path.poses.size()) {
+    throw core::InvalidInput({problem("path.moves", static_cast<double>(path.moves.size()),
+                                      fmt::format("a path of {} poses needs {} moves", path.poses.size(), path.poses.size() - 1))});
+  }
+
+  GougeReport report;
+  const double R = tool.radius_mm;
+  const double s_ball = ball_sample_spacing_mm(R, options);
+  const double s_body = 2.0 * options.body_motion_miss_mm;
+  report.ball_sample_spacing_mm = s_ball;
+  report.body_sample_step_mm = options.check_bodies ? s_body : 0.0;
+
+  std::vector<BodyClearance> part_c, obst_c;
+  const auto absorb = [&](const PositionCheck& pc, std::size_t pose, bool on_move, double t) {
+    if (part_c.empty()) {
+      part_c = pc.part_clearance;
+      obst_c = pc.obstacle_clearance;
+      for (auto& c : part_c) c.min_clearance_mm = kUnbounded;
+      for (auto& c : obst_c) c.min_clearance_mm = kUnbounded;
+    }
+    for (std::size_t i = 0; i < pc.part_clearance.size(); ++i) merge(part_c[i], pc.part_clearance[i], pose, on_move, t);
+    for (std::size_t i = 0; i < pc.obstacle_clearance.size(); ++i) merge(obst_c[i], pc.obstacle_clearance[i], pose, on_move, t);
+  };
+
+  for (std::size_t i = 0; i < path.poses.size(); ++i) {
+    PositionCheck pc = ev.evaluate(path.poses[i]);
+    ++report.poses_checked;
+    absorb(pc, i, false, 0.0);
+    for (GougeEvent& e : pc.events) {
+      e.pose = i;
+      report.events.push_back(std::move(e));
+    }
+  }
+
+  if (options.check_motion) {
+    for (std::size_t i = 0; i + 1 < path.poses.size(); ++i) {
+      const Pose& a = path.poses[i];
+      const Pose& b = path.poses[i + 1];
+      std::vector<Pose> samples;  // strictly between a and b
+      if (const auto* screw = std::get_if<toolpath::ScrewMove>(&path.moves[i])) {
+        const double rho = std::hypot(a.center_mm.x(), a.center_mm.y());
+        const double p = screw->pitch_mm_per_rad;
+        const double du = std::abs(screw->angle_rad);
+        double n = std::ceil(du * std::hypot(rho, p) / s_ball);
+        if (options.check_bodies) n = std::max(n, std::ceil(du * std::hypot(rho + ev.lever_mm(), p) / s_body));
+        const int steps = static_cast<int>(std::clamp(n, 1.0, 1e7));
+        samples = toolpath::sample_screw(a, *screw, steps);
+        samples.pop_back();  // the end pose, checked as a pose
+      } else {
+        const double length = (b.center_mm - a.center_mm).norm();
+        const double turn = axis_angle(a.axis, b.axis);
+        double n = std::ceil(length / s_ball);
+        if (options.check_bodies) n = std::max(n, std::ceil((length + ev.lever_mm() * turn) / s_body));
+        const int steps = static_cast<int>(std::clamp(n, 1.0, 1e7));
+        for (int k = 1; k < steps; ++k) {
+          const double t = static_cast<double>(k) / steps;
+          Pose q = a;
+          q.center_mm = (1.0 - t) * a.center_mm + t * b.center_mm;
+          q.axis = slerp_axis(a.axis, b.axis, t);
+          samples.push_back(q);
+        }
+      }
+      std::vector<GougeEvent> worst_here;  // one per body and target over this move
+      const double n_steps = static_cast<double>(samples.size() + 1);
+      for (std::size_t k = 0; k < samples.size(); ++k) {
+        const double t = static_cast<double>(k + 1) / n_steps;
+        PositionCheck pc = ev.evaluate(samples[k]);
+        ++report.motion_samples_checked;
+        absorb(pc, i, true, t);
+        for (GougeEvent& e : pc.events) {
+          e.pose = i;
+          e.on_move = true;
+          e.move_parameter = t;
+          auto same = std::find_if(worst_here.begin(), worst_here.end(), [&](const GougeEvent& w) {
+            return w.body == e.body && w.obstacle == e.obstacle;
+          });
+          if (same == worst_here.end()) {
+            worst_here.push_back(std::move(e));
+          } else if (e.depth_mm > same->depth_mm) {
+            *same = std::move(e);
+          }
+        }
+      }
+      for (GougeEvent& e : worst_here) report.events.push_back(std::move(e));
+    }
+  }
+
+  for (const GougeEvent& e : report.events) {
+    auto& worst = e.kind == EventKind::Gouge ? report.worst_gouge : report.worst_collision;
+    if (!worst || e.depth_mm > worst->depth_mm) worst = e;
+  }
+  report.part_clearance = std::move(part_c);
+  report.obstacle_clearance = std::move(obst_c);
+  return report;
+}
+
+}  // namespace helicam::collision

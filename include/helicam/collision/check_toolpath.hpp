@@ -9,6 +9,9 @@
 ///     s = 2 sqrt(m (2 (R - t) - m)),
 /// every motion whose ball comes deeper than t + m below the surface has a sample deeper than t: it is
 /// reported (first order in the helix curvature for screw moves, whose chords bend by < s^2 / (8 rho)).
+/// The depth reported for a motion is never more than the true one and short of it by at most
+/// sqrt(d*^2 + s^2/4) - d* (= m where the dip just reaches t, about m (R - t) / d* for deeper dips). The
+/// bound needs the centre to stay outside the material (depth < R); deeper, the gouge is still reported.
 /// Bodies along a move. Samples are also close enough that no body point moves more than
 /// 2 body_motion_miss_mm between them; distances are 1-Lipschitz, so a body clearance between samples is
 /// at most body_motion_miss_mm smaller than the smaller one of its neighbouring samples.

@@ -4,8 +4,9 @@
 /// times. Distances from a point to the part are EXACT: the mesh only finds the faces that can be nearest
 /// (broad phase), and the distance is then computed on those exact faces (HelicoidFlank::closest_point for
 /// flanks and lands, closed forms for planes and cylinders), so the mesh never adds error to the ball check.
-/// Distances from a segment (an axis piece of the tool body) are mesh distances; they are made
-/// conservative by the tessellation's deviation. Part frame, lengths in mm.
+/// Distances from a segment (an axis piece of the tool body) are mesh distances, optionally restricted to
+/// a window of axial stations (flat-ended cylinders); the pose checks make them conservative by the
+/// tessellation's deviation. Part frame, lengths in mm.
 
 #include <cstddef>
 #include <limits>

@@ -30,4 +30,15 @@ CLI::App* add_cad_command(CLI::App& app, CadOptions& options);
 /// Runs it: files in the output directory, the table on stdout, notes as warnings on stderr.
 int run_cad(const CadOptions& options);
 
+struct RunOptions {
+  std::string job_file;  ///< the job whose operations run
+  std::string out_dir;   ///< where toolpaths, gouge reports and report.json go
+};
+
+/// Registers `helicam run`.
+CLI::App* add_run_command(CLI::App& app, RunOptions& options);
+/// Runs it: files in the output directory, a table on stdout, findings as warnings on stderr; exit 4 when an
+/// operation fails its gouge/collision check.
+int run_run(const RunOptions& options);
+
 }  // namespace helicam::cli

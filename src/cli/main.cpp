@@ -1,5 +1,6 @@
 // The helicam program. Data goes to stdout, diagnostics and logs to stderr.
-// Exit status: 0 success, 1 internal error, 2 invalid input or usage, 3 a file could not be read or written.
+// Exit status: 0 success, 1 internal error, 2 invalid input or usage, 3 a file could not be read or written,
+// 4 an operation failed its gouge or collision check (its report is written).
 
 #include <exception>
 
@@ -29,6 +30,8 @@ int main(int argc, char** argv) {
   CLI::App* design_cmd = helicam::cli::add_design_command(app, design);
   helicam::cli::CadOptions cad;
   CLI::App* cad_cmd = helicam::cli::add_cad_command(app, cad);
+  helicam::cli::RunOptions run;
+  CLI::App* run_cmd = helicam::cli::add_run_command(app, run);
 
   try {
     app.parse(argc, argv);
@@ -46,6 +49,7 @@ int main(int argc, char** argv) {
   try {
     if (design_cmd->parsed()) return helicam::cli::run_design(design);
     if (cad_cmd->parsed()) return helicam::cli::run_cad(cad);
+    if (run_cmd->parsed()) return helicam::cli::run_run(run);
   } catch (const helicam::core::InvalidInput& e) {
     for (const auto& d : e.diagnostics()) spdlog::error("{}", helicam::core::format(d));
     return kExitInvalidInput;

@@ -8,6 +8,8 @@
 #include <Eigen/Geometry>
 #include <fmt/format.h>
 
+#include "helicam/core/parallel.hpp"
+
 #include "evaluator.hpp"
 
 namespace helicam::collision {
@@ -307,78 +309,113 @@ GougeReport check_toolpath(const GougeChecker& checker, const toolpath::Toolpath
   report.ball_sample_spacing_mm = s_ball;
   report.body_sample_step_mm = options.check_bodies ? s_body : 0.0;
 
-  std::vector<BodyClearance> part_c, obst_c;
-  const auto absorb = [&](const PositionCheck& pc, std::size_t pose, bool on_move, double t) {
-    if (part_c.empty()) {
-      part_c = pc.part_clearance;
-      obst_c = pc.obstacle_clearance;
-      for (auto& c : part_c) c.min_clearance_mm = kUnbounded;
-      for (auto& c : obst_c) c.min_clearance_mm = kUnbounded;
+  // Clearances per body: the smallest, first occurrence in path order (strict <), so a parallel check that
+  // merges per-pose and per-move partial results in order gives the same report as a sequential one.
+  struct Clearances {
+    std::vector<BodyClearance> part, obstacle;
+    void absorb(const PositionCheck& pc, std::size_t pose, bool on_move, double t) {
+      if (part.empty()) {
+        part = pc.part_clearance;
+        obstacle = pc.obstacle_clearance;
+        for (auto& c : part) c.min_clearance_mm = kUnbounded;
+        for (auto& c : obstacle) c.min_clearance_mm = kUnbounded;
+      }
+      for (std::size_t i = 0; i < pc.part_clearance.size(); ++i) merge(part[i], pc.part_clearance[i], pose, on_move, t);
+      for (std::size_t i = 0; i < pc.obstacle_clearance.size(); ++i) {
+        merge(obstacle[i], pc.obstacle_clearance[i], pose, on_move, t);
+      }
     }
-    for (std::size_t i = 0; i < pc.part_clearance.size(); ++i) merge(part_c[i], pc.part_clearance[i], pose, on_move, t);
-    for (std::size_t i = 0; i < pc.obstacle_clearance.size(); ++i) merge(obst_c[i], pc.obstacle_clearance[i], pose, on_move, t);
+    void absorb(const Clearances& other) {
+      if (other.part.empty()) return;
+      if (part.empty()) {
+        *this = other;
+        return;
+      }
+      for (std::size_t i = 0; i < other.part.size(); ++i) {
+        const BodyClearance& c = other.part[i];
+        merge(part[i], c, c.pose, c.on_move, c.move_parameter);
+      }
+      for (std::size_t i = 0; i < other.obstacle.size(); ++i) {
+        const BodyClearance& c = other.obstacle[i];
+        merge(obstacle[i], c, c.pose, c.on_move, c.move_parameter);
+      }
+    }
   };
+  Clearances clearances;
 
+  std::vector<PositionCheck> at_poses(path.poses.size());
+  core::parallel_for(path.poses.size(), options.threads, [&](std::size_t i) { at_poses[i] = ev.evaluate(path.poses[i]); });
   for (std::size_t i = 0; i < path.poses.size(); ++i) {
-    PositionCheck pc = ev.evaluate(path.poses[i]);
+    PositionCheck& pc = at_poses[i];
     ++report.poses_checked;
-    absorb(pc, i, false, 0.0);
+    clearances.absorb(pc, i, false, 0.0);
     for (GougeEvent& e : pc.events) {
       e.pose = i;
       report.events.push_back(std::move(e));
     }
   }
+  at_poses.clear();
 
-  if (options.check_motion) {
-    for (std::size_t i = 0; i + 1 < path.poses.size(); ++i) {
-      const Pose& a = path.poses[i];
-      const Pose& b = path.poses[i + 1];
-      std::vector<Pose> samples;  // strictly between a and b
-      if (const auto* screw = std::get_if<toolpath::ScrewMove>(&path.moves[i])) {
-        const double rho = std::hypot(a.center_mm.x(), a.center_mm.y());
-        const double p = screw->pitch_mm_per_rad;
-        const double du = std::abs(screw->angle_rad);
-        double n = std::ceil(du * std::hypot(rho, p) / s_ball);
-        if (options.check_bodies) n = std::max(n, std::ceil(du * std::hypot(rho + ev.lever_mm(), p) / s_body));
-        const int steps = static_cast<int>(std::clamp(n, 1.0, 1e7));
-        samples = toolpath::sample_screw(a, *screw, steps);
-        samples.pop_back();  // the end pose, checked as a pose
-      } else {
-        const double length = (b.center_mm - a.center_mm).norm();
-        const double turn = axis_angle(a.axis, b.axis);
-        double n = std::ceil(length / s_ball);
-        if (options.check_bodies) n = std::max(n, std::ceil((length + ev.lever_mm() * turn) / s_body));
-        const int steps = static_cast<int>(std::clamp(n, 1.0, 1e7));
-        for (int k = 1; k < steps; ++k) {
-          const double t = static_cast<double>(k) / steps;
-          Pose q = a;
-          q.center_mm = (1.0 - t) * a.center_mm + t * b.center_mm;
-          q.axis = slerp_axis(a.axis, b.axis, t);
-          samples.push_back(q);
+  struct MoveCheck {
+    std::vector<GougeEvent> worst;  ///< one per body and target over the move
+    Clearances clearances;
+    std::size_t samples = 0;
+  };
+  const auto check_move = [&](std::size_t i, MoveCheck& out) {
+    const Pose& a = path.poses[i];
+    const Pose& b = path.poses[i + 1];
+    std::vector<Pose> samples;  // strictly between a and b
+    if (const auto* screw = std::get_if<toolpath::ScrewMove>(&path.moves[i])) {
+      const double rho = std::hypot(a.center_mm.x(), a.center_mm.y());
+      const double p = screw->pitch_mm_per_rad;
+      const double du = std::abs(screw->angle_rad);
+      double n = std::ceil(du * std::hypot(rho, p) / s_ball);
+      if (options.check_bodies) n = std::max(n, std::ceil(du * std::hypot(rho + ev.lever_mm(), p) / s_body));
+      const int steps = static_cast<int>(std::clamp(n, 1.0, 1e7));
+      samples = toolpath::sample_screw(a, *screw, steps);
+      samples.pop_back();  // the end pose, checked as a pose
+    } else {
+      const double length = (b.center_mm - a.center_mm).norm();
+      const double turn = axis_angle(a.axis, b.axis);
+      double n = std::ceil(length / s_ball);
+      if (options.check_bodies) n = std::max(n, std::ceil((length + ev.lever_mm() * turn) / s_body));
+      const int steps = static_cast<int>(std::clamp(n, 1.0, 1e7));
+      for (int k = 1; k < steps; ++k) {
+        const double t = static_cast<double>(k) / steps;
+        Pose q = a;
+        q.center_mm = (1.0 - t) * a.center_mm + t * b.center_mm;
+        q.axis = slerp_axis(a.axis, b.axis, t);
+        samples.push_back(q);
+      }
+    }
+    const double n_steps = static_cast<double>(samples.size() + 1);
+    for (std::size_t k = 0; k < samples.size(); ++k) {
+      const double t = static_cast<double>(k + 1) / n_steps;
+      PositionCheck pc = ev.evaluate(samples[k]);
+      ++out.samples;
+      out.clearances.absorb(pc, i, true, t);
+      for (GougeEvent& e : pc.events) {
+        e.pose = i;
+        e.on_move = true;
+        e.move_parameter = t;
+        auto same = std::find_if(out.worst.begin(), out.worst.end(), [&](const GougeEvent& w) {
+          return w.body == e.body && w.obstacle == e.obstacle;
+        });
+        if (same == out.worst.end()) {
+          out.worst.push_back(std::move(e));
+        } else if (e.depth_mm > same->depth_mm) {
+          *same = std::move(e);
         }
       }
-      std::vector<GougeEvent> worst_here;  // one per body and target over this move
-      const double n_steps = static_cast<double>(samples.size() + 1);
-      for (std::size_t k = 0; k < samples.size(); ++k) {
-        const double t = static_cast<double>(k + 1) / n_steps;
-        PositionCheck pc = ev.evaluate(samples[k]);
-        ++report.motion_samples_checked;
-        absorb(pc, i, true, t);
-        for (GougeEvent& e : pc.events) {
-          e.pose = i;
-          e.on_move = true;
-          e.move_parameter = t;
-          auto same = std::find_if(worst_here.begin(), worst_here.end(), [&](const GougeEvent& w) {
-            return w.body == e.body && w.obstacle == e.obstacle;
-          });
-          if (same == worst_here.end()) {
-            worst_here.push_back(std::move(e));
-          } else if (e.depth_mm > same->depth_mm) {
-            *same = std::move(e);
-          }
-        }
-      }
-      for (GougeEvent& e : worst_here) report.events.push_back(std::move(e));
+    }
+  };
+  if (options.check_motion && path.poses.size() > 1) {
+    std::vector<MoveCheck> moves(path.poses.size() - 1);
+    core::parallel_for(moves.size(), options.threads, [&](std::size_t i) { check_move(i, moves[i]); }, 16);
+    for (MoveCheck& m : moves) {
+      report.motion_samples_checked += m.samples;
+      clearances.absorb(m.clearances);
+      for (GougeEvent& e : m.worst) report.events.push_back(std::move(e));
     }
   }
 
@@ -386,8 +423,8 @@ GougeReport check_toolpath(const GougeChecker& checker, const toolpath::Toolpath
     auto& worst = e.kind == EventKind::Gouge ? report.worst_gouge : report.worst_collision;
     if (!worst || e.depth_mm > worst->depth_mm) worst = e;
   }
-  report.part_clearance = std::move(part_c);
-  report.obstacle_clearance = std::move(obst_c);
+  report.part_clearance = std::move(clearances.part);
+  report.obstacle_clearance = std::move(clearances.obstacle);
   return report;
 }
 

@@ -12,48 +12,13 @@
 #include "helicam/mesh/mesh_check.hpp"
 #include "helicam/mesh/stl.hpp"
 #include "helicam/mesh/tessellate.hpp"
+#include "staging.hpp"
 
 namespace helicam::job {
 
 namespace fs = std::filesystem;
 
 namespace {
-
-/// A hidden folder inside the output directory where a run's files are made; removed unless published.
-class Staging {
- public:
-  explicit Staging(const fs::path& out_dir) : out_(out_dir) {
-    std::error_code ec;
-    fs::create_directories(out_, ec);
-    if (ec || !fs::is_directory(out_)) fail(ec ? ec.message() : "not a directory");
-    for (int attempt = 0;; ++attempt) {
-      dir_ = out_ / fmt::format(".helicam-staging-{}", attempt);
-      if (fs::create_directory(dir_, ec)) break;
-      if (ec || attempt > 1000) fail(ec ? ec.message() : "no free staging name");
-    }
-  }
-  Staging(const Staging&) = delete;
-  Staging& operator=(const Staging&) = delete;
-  ~Staging() {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  fs::path file(const std::string& name) const { return dir_ / name; }
-  /// Moves every staged file into the output directory (each rename atomic).
-  void publish() {
-    for (const auto& entry : fs::directory_iterator(dir_)) {
-      fs::rename(entry.path(), out_ / entry.path().filename());
-    }
-  }
-
- private:
-  [[noreturn]] void fail(const std::string& why) const {
-    throw core::InvalidInput(
-        {{"", "--out", 0, 0, out_.string(), fmt::format("cannot create or write the output directory: {}", why)}});
-  }
-  fs::path out_;
-  fs::path dir_;
-};
 
 void check_options(const CadExportOptions& o) {
   std::vector<core::Diagnostic> problems;

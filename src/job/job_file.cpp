@@ -141,7 +141,7 @@ std::vector<Operation> read_operations(const toml::array* tables, const Job& job
     t.reject_unknown({"name", "part", "tool", "strategy", "ordering", "flanks", "scallop_mm", "chord_tolerance_mm",
                       "pencil_passes", "r_min_mm", "r_max_mm", "axis", "lead_deg", "tilt_deg", "max_axis_step_deg",
                       "rapids", "clearance_mm", "retract_mm", "lead_radius_mm", "feed_mm_per_min",
-                      "rapid_mm_per_min"});
+                      "rapid_mm_per_min", "on_gouge", "gouge_tolerance_mm", "body_clearance_mm"});
     t.require("name", "names the operation's output files");
     t.require("part", "\"wave_generator\" or \"end_face_gear\"");
     t.require("tool", "the name of a [[tool]]");
@@ -209,6 +209,18 @@ std::vector<Operation> read_operations(const toml::array* tables, const Job& job
       const double v = std::string(key) == "feed_mm_per_min" ? op.feed_mm_per_min : op.rapid_mm_per_min;
       if (table->get(key) && !(std::isfinite(v) && v > 0.0)) t.reject(key, "must be a speed > 0 mm/min");
     }
+    if (const auto v = t.choice("on_gouge", {"fail", "trim", "retract"})) {
+      op.response.kind = *v == "fail"   ? collision::ResponseKind::Fail
+                         : *v == "trim" ? collision::ResponseKind::Trim
+                                        : collision::ResponseKind::Retract;
+    }
+    op.check.gouge_tolerance_mm = t.number("gouge_tolerance_mm", "mm").value_or(op.check.gouge_tolerance_mm);
+    op.check.clearance_mm = t.number("body_clearance_mm", "mm").value_or(op.check.clearance_mm);
+    std::vector<Diagnostic> check_problems = collision::validate(op.check);
+    for (auto& d : check_problems) {
+      if (d.key == "clearance_mm") d.key = "body_clearance_mm";
+    }
+    t.add_located(check_problems);
     for (const Operation& other : ops) {
       if (!op.name.empty() && other.name == op.name) {
         t.reject("name", fmt::format("another [[operation]] is already called \"{}\"; names must be unique", op.name));

@@ -99,6 +99,9 @@ std::vector<core::Diagnostic> validate(const PlanOptions& o, const Tool& tool, c
   if (!std::isfinite(o.scallop_mm) || o.scallop_mm <= 0.0 || (R > 0.0 && o.scallop_mm >= R)) {
     out.push_back(problem("scallop_mm", o.scallop_mm, "the scallop height must be > 0 mm and below the ball radius " + num(R)));
   }
+  if (!std::isfinite(o.gouge_tolerance_mm) || o.gouge_tolerance_mm <= 0.0) {
+    out.push_back(problem("gouge_tolerance_mm", o.gouge_tolerance_mm, "must be a length > 0 mm"));
+  }
   if (!std::isfinite(o.chord_tolerance_mm) || o.chord_tolerance_mm <= 0.0 || (R > 0.0 && o.chord_tolerance_mm >= R)) {
     out.push_back(problem("chord_tolerance_mm", o.chord_tolerance_mm,
                           "the chord tolerance must be > 0 mm and below the ball radius " + num(R)));
@@ -160,7 +163,7 @@ PlanResult plan_finishing(const PartFaces& part, const Tool& tool, const PlanOpt
   if (!res.problems.empty()) return res;
 
   const double R = tool.radius_mm;
-  const double tol = o.chord_tolerance_mm;
+  const double tol = std::min(o.chord_tolerance_mm, 0.8 * o.gouge_tolerance_mm);
   res.reach = reachability(part, R);
   const int n = static_cast<int>(part.flanks.size());
   std::vector<int> flanks;

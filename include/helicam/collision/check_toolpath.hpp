@@ -36,7 +36,7 @@ struct CheckOptions {
   /// Ball gouges between motion samples deeper than gouge_tolerance_mm plus this are never missed [mm], > 0; sets the ball spacing.
   double motion_miss_mm = 0.5e-3;
   /// A body clearance between motion samples is at most this much smaller than at the samples [mm], > 0.
-  double body_motion_miss_mm = 0.01;
+  double body_motion_miss_mm = 0.05;
   /// Cone sections are split into pieces whose radius changes by at most this; each piece is checked with its largest radius [mm], > 0.
   double cone_step_mm = 0.05;
   /// Clearances are measured up to the required one plus this; larger ones are only known to be larger [mm], >= 0.
@@ -45,6 +45,8 @@ struct CheckOptions {
   bool check_motion = true;
   /// Check flute, neck, shank and holder; false: the ball only.
   bool check_bodies = true;
+  /// Threads for the check, 0: all cores. The report is the same whatever the count.
+  int threads = 0;
 };
 
 /// Problems with the options; key = the field name ("gouge_tolerance_mm", ...), no file.

@@ -7,6 +7,8 @@
 #include <string_view>
 
 #include "helicam/drive/drive_design.hpp"
+#include "helicam/collision/check_toolpath.hpp"
+#include "helicam/collision/response.hpp"
 #include "helicam/surface/part_faces.hpp"
 #include "helicam/toolpath/plan.hpp"
 #include "helicam/toolpath/tool.hpp"
@@ -36,6 +38,8 @@ struct Operation {
   AxisChoice axis = AxisChoice::Fixed;    ///< how the tool axis is chosen
   double feed_mm_per_min = 600.0;         ///< cutting feed [mm/min], > 0
   double rapid_mm_per_min = 10000.0;      ///< rapid traverse for the time estimate [mm/min], > 0
+  collision::CheckOptions check;          ///< gouge tolerance and tool-body clearance
+  collision::ResponseOptions response;    ///< what to do when the check finds gouges or collisions
 };
 
 /// A job after reading and validation.

@@ -22,6 +22,9 @@ struct PlanOptions {
   FlankSelection flanks = FlankSelection::All;  ///< flanks to finish
   double scallop_mm = 0.002;                    ///< target scallop height between passes [mm], in (0, R)
   double chord_tolerance_mm = 0.001;            ///< chord error along a pass and across crest pivots [mm], > 0
+  /// Chords that can cut into the part (crest pivots, radial and pencil chords) are sized to 80 % of this when
+  /// it is tighter than chord_tolerance_mm, so the path keeps the gouge budget the check enforces [mm], > 0.
+  double gouge_tolerance_mm = 0.0005;
   bool pencil_passes = true;                    ///< add one pencil pass along each root between selected flanks
   std::optional<double> r_min_mm;               ///< inner contact radius [mm]; default: the part's inner radius
   std::optional<double> r_max_mm;               ///< outer contact radius [mm]; default: the part's outer radius

@@ -1,0 +1,52 @@
+#pragma once
+/// \file One job end to end: for every operation, plan the finishing toolpath on the exact faces, check it
+/// for gouges and tool-body collisions on the part's mesh (exact distances), respond as the operation says,
+/// and write its toolpath and gouge report; then report.json for the whole job. Files are published together.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "helicam/job/job_file.hpp"
+
+namespace helicam::job {
+
+/// One operation's figures, as `helicam run` prints them and report.json holds them.
+struct OperationSummary {
+  std::string name;
+  std::string part;                    ///< "wave_generator", "end_face_gear"
+  bool ok = false;                     ///< planned, and clean after the operation's gouge response
+  std::string error;                   ///< why not, when !ok
+  int passes = 0;
+  int poses = 0;
+  int screw_moves = 0;
+  double stepover_mm = 0.0;
+  double cut_length_mm = 0.0;          ///< ball-centre length of feed moves [mm]
+  double rapid_length_mm = 0.0;        ///< length of rapid moves [mm]
+  double machining_time_min = 0.0;     ///< at the operation's feed and rapid speeds [min]
+  double min_band_fraction = 0.0;      ///< smallest reachable fraction of a selected flank's width over the radii
+  double max_root_residual_mm = 0.0;   ///< material the ball leaves in the roots [mm]
+  double worst_gouge_mm = 0.0;         ///< deepest ball/flute intrusion below the exact surface [mm] (<= 0: none)
+  double min_body_clearance_mm = 0.0;  ///< smallest clearance of neck/shank/holder to the part [mm]
+  std::size_t gouge_events = 0;
+  std::size_t collision_events = 0;
+  std::size_t poses_dropped = 0;       ///< by a trim response
+  std::size_t poses_lifted = 0;        ///< by a retract response
+  std::vector<std::string> findings;   ///< planner findings (axis goal missed, band limits), as text
+  std::vector<std::filesystem::path> files;  ///< written for this operation
+};
+
+struct RunResult {
+  std::vector<OperationSummary> operations;
+  nlohmann::json report;               ///< what DIR/report.json holds
+  bool ok() const;                     ///< every operation ok
+};
+
+/// Runs the job's operations and writes DIR/<operation>.toolpath.csv, DIR/<operation>.gouge.json and
+/// DIR/report.json. Throws core::InvalidInput for an output directory that cannot be written; failed
+/// operations are results (ok = false, their gouge report still written), not exceptions.
+RunResult run_job(const Job& job, const std::filesystem::path& out_dir);
+
+}  // namespace helicam::job

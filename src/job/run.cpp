@@ -1,0 +1,219 @@
+#include "helicam/job/run.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <memory>
+
+#include <fmt/format.h>
+
+#include "helicam/cad/part_solid.hpp"
+#include "helicam/collision/check_toolpath.hpp"
+#include "helicam/collision/gouge_checker.hpp"
+#include "helicam/collision/response.hpp"
+#include "helicam/core/atomic_file.hpp"
+#include "helicam/core/units.hpp"
+#include "helicam/drive/design_summary.hpp"
+#include "helicam/job/report_json.hpp"
+#include "helicam/job/toolpath_csv.hpp"
+#include "helicam/mesh/tessellate.hpp"
+#include "staging.hpp"
+
+namespace helicam::job {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+surface::PartFaces faces_of(const Job& job, surface::PartKind kind) {
+  return kind == surface::PartKind::WaveGenerator ? surface::wave_generator_faces(job.design, job.parts)
+                                                  : surface::end_face_gear_faces(job.design, job.parts);
+}
+
+/// Path lengths by what the machine does on them [mm].
+void measure_lengths(const toolpath::Toolpath& path, OperationSummary& s) {
+  for (std::size_t i = 0; i + 1 < path.poses.size(); ++i) {
+    const toolpath::Pose& a = path.poses[i];
+    const toolpath::Pose& b = path.poses[i + 1];
+    double length = (b.center_mm - a.center_mm).norm();
+    if (const auto* screw = std::get_if<toolpath::ScrewMove>(&path.moves[i])) {
+      const double rho = std::hypot(a.center_mm.x(), a.center_mm.y());
+      length = std::abs(screw->angle_rad) * std::hypot(rho, screw->pitch_mm_per_rad);
+    }
+    (b.feed == toolpath::FeedKind::Rapid ? s.rapid_length_mm : s.cut_length_mm) += length;
+  }
+}
+
+json event_json(const collision::GougeEvent& e) {
+  return {{"kind", e.kind == collision::EventKind::Gouge ? "gouge" : "collision"},
+          {"pose", e.pose},
+          {"on_move", e.on_move},
+          {"move_parameter", e.move_parameter},
+          {"body", collision::body_name(e.body)},
+          {"obstacle", e.obstacle},
+          {"face", collision::face_name(e.face)},
+          {"depth_mm", e.depth_mm},
+          {"required_clearance_mm", e.required_clearance_mm},
+          {"location_mm", {e.location_mm.x(), e.location_mm.y(), e.location_mm.z()}},
+          {"tool_point_mm", {e.tool_point_mm.x(), e.tool_point_mm.y(), e.tool_point_mm.z()}},
+          {"description", collision::describe(e)}};
+}
+
+json report_json(const collision::GougeReport& r) {
+  json events = json::array();
+  for (const auto& e : r.events) events.push_back(event_json(e));
+  json clearances = json::array();
+  for (const auto& c : r.part_clearance) {
+    clearances.push_back({{"body", collision::body_name(c.body)},
+                          {"measured", c.measured},
+                          {"min_clearance_mm", std::isfinite(c.min_clearance_mm) ? json(c.min_clearance_mm) : json()},
+                          {"pose", c.pose}});
+  }
+  return {{"clean", r.clean()},
+          {"gouges", r.gouge_count()},
+          {"collisions", r.collision_count()},
+          {"worst_gouge", r.worst_gouge ? event_json(*r.worst_gouge) : json()},
+          {"worst_collision", r.worst_collision ? event_json(*r.worst_collision) : json()},
+          {"part_clearance", clearances},
+          {"poses_checked", r.poses_checked},
+          {"motion_samples_checked", r.motion_samples_checked},
+          {"ball_sample_spacing_mm", r.ball_sample_spacing_mm},
+          {"events", events}};
+}
+
+json summary_json(const OperationSummary& s) {
+  json files = json::array();
+  for (const auto& f : s.files) files.push_back({{"path", f.filename().string()}});
+  return {{"name", s.name},
+          {"part", s.part},
+          {"ok", s.ok},
+          {"error", s.error},
+          {"passes", s.passes},
+          {"poses", s.poses},
+          {"screw_moves", s.screw_moves},
+          {"stepover_mm", s.stepover_mm},
+          {"cut_length_mm", s.cut_length_mm},
+          {"rapid_length_mm", s.rapid_length_mm},
+          {"machining_time_min", s.machining_time_min},
+          {"min_band_fraction", s.min_band_fraction},
+          {"max_root_residual_mm", s.max_root_residual_mm},
+          {"worst_gouge_mm", s.worst_gouge_mm},
+          {"min_body_clearance_mm", s.min_body_clearance_mm},
+          {"gouge_events", s.gouge_events},
+          {"collision_events", s.collision_events},
+          {"poses_dropped", s.poses_dropped},
+          {"poses_lifted", s.poses_lifted},
+          {"findings", s.findings},
+          {"files", files}};
+}
+
+/// The checker of each part, built once and shared by the operations on that part.
+class Checkers {
+ public:
+  explicit Checkers(const Job& job) : job_(job) {}
+  const collision::GougeChecker& of(surface::PartKind kind) {
+    auto& slot = checkers_[kind];
+    if (!slot) {
+      surface::PartFaces part = faces_of(job_, kind);
+      const mesh::TessellationResult tess = mesh::tessellate(part);
+      slot = std::make_unique<collision::GougeChecker>(std::move(part), tess);
+    }
+    return *slot;
+  }
+
+ private:
+  const Job& job_;
+  std::map<surface::PartKind, std::unique_ptr<collision::GougeChecker>> checkers_;
+};
+
+OperationSummary run_operation(const Job& job, const Operation& op, Checkers& checkers, Staging& staging) {
+  OperationSummary s;
+  s.name = op.name;
+  s.part = cad::part_name(op.part);
+  const toolpath::Tool& tool = job.tool_of(op);
+  const collision::GougeChecker& checker = checkers.of(op.part);
+
+  toolpath::PlanOptions plan = op.plan;
+  plan.gouge_tolerance_mm = op.check.gouge_tolerance_mm;
+  plan.linking.link_gouge_tolerance_mm = std::min(plan.linking.link_gouge_tolerance_mm, op.check.gouge_tolerance_mm);
+  if (op.axis == AxisChoice::Auto) {
+    toolpath::ClearanceSearch search;
+    search.base = toolpath::GrooveBisector{};
+    search.clearance = collision::ToolClearance(checker, tool, op.check);
+    search.required_clearance_mm = op.check.clearance_mm;
+    plan.axis = search;
+  }
+  const toolpath::PlanResult planned = toolpath::plan_finishing(checker.part(), tool, plan);
+  for (const auto& p : planned.problems) s.findings.push_back(core::format(p));
+  s.min_band_fraction = 1.0;
+  for (const auto& f : planned.reach.flanks) s.min_band_fraction = std::min(s.min_band_fraction, f.min_fraction);
+  for (const auto& r : planned.reach.roots) s.max_root_residual_mm = std::max(s.max_root_residual_mm, r.max_residual_mm);
+  if (!planned.ok) {
+    s.error = s.findings.empty() ? "no toolpath could be planned" : s.findings.front();
+    return s;
+  }
+  s.passes = planned.stats.passes;
+  s.stepover_mm = planned.stats.stepover_mm;
+
+  const collision::ResponseResult checked = collision::respond(checker, planned.path, tool, op.check, op.response);
+  const collision::GougeReport& found = checked.report;
+  s.gouge_events = found.gouge_count();
+  s.collision_events = found.collision_count();
+  s.worst_gouge_mm = found.worst_gouge ? found.worst_gouge->depth_mm : 0.0;
+  s.min_body_clearance_mm = collision::kUnbounded;
+  for (const auto& c : checked.after.part_clearance) {
+    if (c.body != toolpath::ToolPart::Ball && c.body != toolpath::ToolPart::Flute) {
+      s.min_body_clearance_mm = std::min(s.min_body_clearance_mm, c.min_clearance_mm);
+    }
+  }
+  s.poses_dropped = checked.poses_dropped;
+  s.poses_lifted = checked.poses_lifted;
+  s.ok = checked.ok;
+  if (!checked.ok) s.error = checked.error.empty() ? "the corrected path still gouges or collides" : checked.error;
+
+  const toolpath::Toolpath& path = checked.path;
+  s.poses = static_cast<int>(path.poses.size());
+  s.screw_moves = static_cast<int>(
+      std::count_if(path.moves.begin(), path.moves.end(), [](const auto& m) { return std::holds_alternative<toolpath::ScrewMove>(m); }));
+  measure_lengths(path, s);
+  s.machining_time_min = s.cut_length_mm / op.feed_mm_per_min + s.rapid_length_mm / op.rapid_mm_per_min;
+
+  json gouge = report_json(found);
+  gouge["after_response"] = report_json(checked.after);
+  const fs::path gouge_file = staging.file(op.name + ".gouge.json");
+  core::write_file_atomically(gouge_file, gouge.dump(1) + "\n");
+  s.files.push_back(gouge_file.filename());
+  if (s.ok) {
+    const fs::path path_file = staging.file(op.name + ".toolpath.csv");
+    core::write_file_atomically(path_file, toolpath_csv(path));
+    s.files.push_back(path_file.filename());
+  }
+  return s;
+}
+
+}  // namespace
+
+bool RunResult::ok() const {
+  return std::all_of(operations.begin(), operations.end(), [](const OperationSummary& s) { return s.ok; });
+}
+
+RunResult run_job(const Job& job, const fs::path& out_dir) {
+  Staging staging(out_dir);
+  Checkers checkers(job);
+  RunResult result;
+  json ops = json::array();
+  for (const Operation& op : job.operations) {
+    result.operations.push_back(run_operation(job, op, checkers, staging));
+    ops.push_back(summary_json(result.operations.back()));
+  }
+  result.report = {{"job", job.source},
+                   {"design", to_json(drive::summarize(job.design))},
+                   {"operations", ops},
+                   {"ok", result.ok()}};
+  core::write_file_atomically(staging.file("report.json"), result.report.dump(1) + "\n");
+  staging.publish();
+  return result;
+}
+
+}  // namespace helicam::job

@@ -21,7 +21,7 @@ helicam_test(job_tests
   SOURCES job/job_file_test.cpp job/report_json_test.cpp
   DEPS helicam::job)
 helicam_test(cli_tests
-  SOURCES cli/design_command_test.cpp cli/cad_command_test.cpp
+  SOURCES cli/design_command_test.cpp cli/cad_command_test.cpp cli/run_command_test.cpp
   DEPS nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_tests PRIVATE HELICAM_EXE="$<TARGET_FILE:helicam>")
 add_dependencies(cli_tests helicam)

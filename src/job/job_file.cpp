@@ -237,6 +237,25 @@ std::vector<Operation> read_operations(const toml::array* tables, const Job& job
         found.push_back(std::move(d));
       }
       t.add_located(found);
+      // A tool that reaches no part of a selected flank is bad input, found before any planning.
+      const toolpath::ReachabilityReport reach = toolpath::reachability(part, tool->tool.radius_mm);
+      int unreachable = 0;
+      std::string first;
+      for (std::size_t k = 0; k < reach.flanks.size(); ++k) {
+        const drive::FlankKind kind = part.flanks[k].kind;
+        const bool selected = plan.flanks == toolpath::FlankSelection::All ||
+                              (plan.flanks == toolpath::FlankSelection::Working && kind == drive::FlankKind::Working) ||
+                              (plan.flanks == toolpath::FlankSelection::Return && kind == drive::FlankKind::Return);
+        if (!selected || reach.flanks[k].reachable_anywhere) continue;
+        ++unreachable;
+        for (const Diagnostic& d : reach.problems) {
+          if (first.empty() && d.message.find("flank " + std::to_string(k) + ":") != std::string::npos) first = d.message;
+        }
+      }
+      if (unreachable > 0 && table->get("tool")) {
+        t.reject("tool", fmt::format("tool \"{}\" cannot cut {} of the selected flanks: {}", op.tool, unreachable,
+                                     first.empty() ? "its ball is too large for the roots" : first));
+      }
     }
     problems.insert(problems.end(), t.problems().begin(), t.problems().end());
     ops.push_back(std::move(op));

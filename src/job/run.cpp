@@ -60,9 +60,12 @@ json event_json(const collision::GougeEvent& e) {
           {"description", collision::describe(e)}};
 }
 
+/// Events listed in a gouge report file; the counts and the worst events cover them all.
+constexpr std::size_t kListedEvents = 1000;
+
 json report_json(const collision::GougeReport& r) {
   json events = json::array();
-  for (const auto& e : r.events) events.push_back(event_json(e));
+  for (std::size_t i = 0; i < std::min(r.events.size(), kListedEvents); ++i) events.push_back(event_json(r.events[i]));
   json clearances = json::array();
   for (const auto& c : r.part_clearance) {
     clearances.push_back({{"body", collision::body_name(c.body)},
@@ -79,6 +82,7 @@ json report_json(const collision::GougeReport& r) {
           {"poses_checked", r.poses_checked},
           {"motion_samples_checked", r.motion_samples_checked},
           {"ball_sample_spacing_mm", r.ball_sample_spacing_mm},
+          {"events_total", r.events.size()},
           {"events", events}};
 }
 

@@ -213,3 +213,20 @@ TEST(JobFile, PlannerChecksAreLocatedInTheOperation) {
 
 }  // namespace
 }  // namespace helicam::job
+
+namespace helicam::job {
+namespace {
+
+TEST(JobFile, ToolTooLargeForTheRootsIsRejectedBeforePlanning) {
+  const std::string text = kD2 + "[[tool]]\nname = \"big\"\nradius_mm = 5\n[[operation]]\nname = \"o\"\n"
+                                 "part = \"end_face_gear\"\ntool = \"big\"\n";
+  const auto ds = rejected(text);
+  ASSERT_EQ(ds.size(), 1u);
+  EXPECT_EQ(ds[0].key, "operation[0].tool");
+  EXPECT_EQ(ds[0].line, 14);
+  EXPECT_NE(ds[0].message.find("cannot cut 80 of the selected flanks"), std::string::npos) << ds[0].message;
+  EXPECT_NE(ds[0].message.find("allowed: radius_mm <"), std::string::npos) << ds[0].message;
+}
+
+}  // namespace
+}  // namespace helicam::job

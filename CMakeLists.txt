@@ -10,6 +10,7 @@ endif()
 
 option(HELICAM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(HELICAM_WERROR "Treat compiler warnings as errors" OFF)
+option(HELICAM_BUILD_BENCH "Build the Google Benchmark programs in bench/" ON)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(HelicamModule)
@@ -22,6 +23,9 @@ find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
 
 add_subdirectory(src)
+if(HELICAM_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
 
 if(HELICAM_BUILD_TESTS)
   enable_testing()

@@ -1,0 +1,5 @@
+# Google Benchmark programs. Run: build/bench/helicam_bench (see bench/README.md).
+find_package(benchmark REQUIRED)
+add_executable(helicam_bench toolpath_bench.cpp)
+target_link_libraries(helicam_bench PRIVATE helicam::collision helicam::toolpath helicam::mesh benchmark::benchmark)
+helicam_warnings(helicam_bench)

@@ -16,17 +16,11 @@ namespace helicam::collision {
 
 namespace {
 
+using core::problem;
+
 using toolpath::Pose;
 using toolpath::ToolPart;
 using Vec = Eigen::Vector3d;
-
-core::Diagnostic problem(const std::string& key, double value, const std::string& message) {
-  core::Diagnostic d;
-  d.key = key;
-  d.value = fmt::format("{}", value);
-  d.message = message;
-  return d;
-}
 
 constexpr std::size_t kBodies = 5;
 std::size_t slot(ToolPart p) { return static_cast<std::size_t>(p); }

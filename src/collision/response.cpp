@@ -12,17 +12,11 @@ namespace helicam::collision {
 
 namespace {
 
+using core::problem;
+
 using toolpath::Pose;
 using toolpath::Toolpath;
 using Vec = Eigen::Vector3d;
-
-core::Diagnostic problem(const std::string& key, double value, const std::string& message) {
-  core::Diagnostic d;
-  d.key = key;
-  d.value = fmt::format("{}", value);
-  d.message = message;
-  return d;
-}
 
 /// Distance along the axis that brings the ball centre to height z (at least 0); nearly horizontal axes
 /// are treated as if they leaned 0.1 upward, so the lift stays finite.

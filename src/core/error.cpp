@@ -4,6 +4,16 @@
 
 namespace helicam::core {
 
+std::string format_number(double value) { return fmt::format("{}", value); }
+
+Diagnostic problem(std::string key, double value, std::string message) {
+  Diagnostic d;
+  d.key = std::move(key);
+  d.value = format_number(value);
+  d.message = std::move(message);
+  return d;
+}
+
 std::string format(const Diagnostic& d) {
   std::string out;
   if (!d.file.empty()) {

@@ -24,7 +24,7 @@ const MeshingOptions kValidationMeshing{720, std::nullopt};
 const char* hand_name(FrontHand hand) { return hand == FrontHand::Mirrored ? "\"mirrored\"" : "\"literal\""; }
 int hand_sigma(FrontHand hand) { return hand == FrontHand::Mirrored ? +1 : -1; }
 bool divides(int divisor, int n) { return divisor > 0 && n % divisor == 0; }
-std::string num(double v) { return fmt::format("{}", v); }
+const auto num = core::format_number;
 
 struct Checker {
   std::vector<Diagnostic> problems;

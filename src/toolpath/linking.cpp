@@ -13,14 +13,9 @@ namespace helicam::toolpath {
 
 namespace {
 
-using surface::PartFaces;
+const auto num = core::format_number;
 
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(10);
-  s << v;
-  return s.str();
-}
+using surface::PartFaces;
 
 double wrap(double a) { return a - core::two_pi * std::round(a / core::two_pi); }
 

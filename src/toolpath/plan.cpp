@@ -10,22 +10,10 @@ namespace helicam::toolpath {
 
 namespace {
 
+using core::problem;
+const auto num = core::format_number;
+
 using surface::PartFaces;
-
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(10);
-  s << v;
-  return s.str();
-}
-
-core::Diagnostic problem(std::string key, double value, std::string message) {
-  core::Diagnostic d;
-  d.key = std::move(key);
-  d.value = num(value);
-  d.message = std::move(message);
-  return d;
-}
 
 bool selected(const PartFaces& part, int k, FlankSelection s) {
   const drive::FlankKind kind = part.flanks[k].kind;

@@ -12,6 +12,8 @@ namespace helicam::toolpath {
 
 namespace {
 
+const auto num = core::format_number;
+
 using surface::HelicoidFlank;
 using surface::PartFaces;
 
@@ -36,13 +38,6 @@ Offset offset_of(const HelicoidFlank& f, double r, double R) {
   const double w = std::hypot(r, p);
   const double s = f.outward;
   return {std::sqrt(r * r + R * R * p * p / (w * w)), std::atan2(-s * R * p / w, r), s * R * r / w};
-}
-
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(10);
-  s << v;
-  return s.str();
 }
 
 bool inside(const HelicoidFlank& f, double r, double phi) {

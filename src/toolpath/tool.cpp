@@ -10,20 +10,8 @@ namespace helicam::toolpath {
 
 namespace {
 
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(10);
-  s << v;
-  return s.str();
-}
-
-core::Diagnostic problem(std::string key, double value, std::string message) {
-  core::Diagnostic d;
-  d.key = std::move(key);
-  d.value = num(value);
-  d.message = std::move(message);
-  return d;
-}
+using core::problem;
+const auto num = core::format_number;
 
 }  // namespace
 

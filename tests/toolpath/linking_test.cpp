@@ -8,15 +8,6 @@
 namespace helicam::toolpath {
 namespace {
 
-Tool ball(double R) {
-  Tool t;
-  t.radius_mm = R;
-  t.flute_length_mm = std::max(2.0 * R, 1.0);
-  t.neck_radius_mm = 0.9 * R;
-  t.shank_radius_mm = std::max(3.0, R);
-  return t;
-}
-
 int count_feed(const Toolpath& path, FeedKind kind) {
   int n = 0;
   for (const Pose& p : path.poses) n += p.feed == kind;
@@ -30,7 +21,7 @@ TEST(Linking, OneWayRetractsAndRapidsClearThePart) {
     o.ordering = Ordering::OneWay;
     o.r_max_mm = 31.0;
     o.linking.clearance_kind = kind;
-    const PlanResult r = plan_finishing(cam, ball(3.0), o);
+    const PlanResult r = plan_finishing(cam, test::ball(3.0), o);
     ASSERT_TRUE(r.ok);
     EXPECT_GT(count_feed(r.path, FeedKind::Rapid), 0);
     EXPECT_GT(count_feed(r.path, FeedKind::Retract), 0);
@@ -55,9 +46,9 @@ TEST(Linking, ZigZagJoinsNeighbouringPassesOnTheSurface) {
   o.r_max_mm = 31.0;
   o.flanks = FlankSelection::Working;
   o.pencil_passes = false;
-  const PlanResult zigzag = plan_finishing(cam, ball(3.0), o);
+  const PlanResult zigzag = plan_finishing(cam, test::ball(3.0), o);
   o.ordering = Ordering::OneWay;
-  const PlanResult oneway = plan_finishing(cam, ball(3.0), o);
+  const PlanResult oneway = plan_finishing(cam, test::ball(3.0), o);
   ASSERT_TRUE(zigzag.ok && oneway.ok);
   EXPECT_LT(count_feed(zigzag.path, FeedKind::Rapid), count_feed(oneway.path, FeedKind::Rapid));
   EXPECT_GT(count_feed(zigzag.path, FeedKind::Link), 0);
@@ -68,7 +59,7 @@ TEST(Linking, BadLinkOptionsNameTheirKeys) {
   const surface::PartFaces cam = test::cam(helicam::test::d2());
   PlanOptions o;
   o.linking.retract_mm = 0.0;
-  const auto problems = validate(o, ball(3.0), cam);
+  const auto problems = validate(o, test::ball(3.0), cam);
   ASSERT_FALSE(problems.empty());
   EXPECT_EQ(problems[0].key, "linking.retract_mm");
 }

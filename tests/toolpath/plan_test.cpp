@@ -11,15 +11,6 @@
 namespace helicam::toolpath {
 namespace {
 
-Tool ball(double R) {
-  Tool t;
-  t.radius_mm = R;
-  t.flute_length_mm = std::max(2.0 * R, 1.0);
-  t.neck_radius_mm = 0.9 * R;
-  t.shank_radius_mm = std::max(3.0, R);
-  return t;
-}
-
 bool has_key(const std::vector<core::Diagnostic>& v, const std::string& key) {
   return std::any_of(v.begin(), v.end(), [&](const core::Diagnostic& d) { return d.key == key; });
 }
@@ -54,7 +45,7 @@ TEST(Plan, HelixPosesAreExactAndGougeFree) {
       PlanOptions o;
       o.r_min_mm = 30.0;
       o.r_max_mm = 31.0;
-      const PlanResult res = plan_finishing(part, ball(R), o);
+      const PlanResult res = plan_finishing(part, test::ball(R), o);
       ASSERT_TRUE(res.ok);
       check_poses(part, res, R, 7);
       // Screws sampled at 1 um: every sample is exact too.
@@ -77,14 +68,14 @@ TEST(Plan, RadialAndPartialSelectionsAreGougeFree) {
     o.strategy = Strategy::Radial;
     o.r_min_mm = 40.0;
     o.r_max_mm = 41.0;
-    const PlanResult res = plan_finishing(part, ball(0.5), o);
+    const PlanResult res = plan_finishing(part, test::ball(0.5), o);
     ASSERT_TRUE(res.ok);
     check_poses(part, res, 0.5, 50);
   }
   PlanOptions o;
   o.flanks = FlankSelection::Working;
   o.r_min_mm = 44.0;
-  const PlanResult res = plan_finishing(part, ball(0.5), o);
+  const PlanResult res = plan_finishing(part, test::ball(0.5), o);
   ASSERT_TRUE(res.ok);
   check_poses(part, res, 0.5, 11);
 }
@@ -128,7 +119,7 @@ TEST(Plan, ExactScallopBetweenNeighbouringPassesIsWithinTarget) {
       o.r_min_mm = 37.0;
       o.r_max_mm = 37.0 + 3.0 * scallop_stepover_mm(R, target);
       o.pencil_passes = false;
-      const PlanResult res = plan_finishing(part, ball(R), o);
+      const PlanResult res = plan_finishing(part, test::ball(R), o);
       ASSERT_TRUE(res.ok);
       ASSERT_GE(res.path.passes.size(), 2u);
       const double r1 = res.path.passes[0].r_mm;
@@ -156,7 +147,7 @@ TEST(Plan, ExactScallopBetweenNeighbouringPassesIsWithinTarget) {
       ro.r_min_mm = 36.0;
       ro.r_max_mm = 38.0;
       ro.pencil_passes = false;
-      const PlanResult rr = plan_finishing(part, ball(R), ro);
+      const PlanResult rr = plan_finishing(part, test::ball(R), ro);
       ASSERT_TRUE(rr.ok);
       const std::size_t mid = rr.path.passes.size() / 2;
       const PassInfo& A = rr.path.passes[mid];
@@ -197,19 +188,19 @@ TEST(Plan, ExactScallopBetweenNeighbouringPassesIsWithinTarget) {
 TEST(Plan, BadOptionsNameTheirKeys) {
   const auto part = test::gear(helicam::test::d2());
   PlanOptions o;
-  EXPECT_TRUE(has_key(plan_finishing(part, ball(0.0), o).problems, "tool.radius_mm"));
+  EXPECT_TRUE(has_key(plan_finishing(part, test::ball(0.0), o).problems, "tool.radius_mm"));
   o.chord_tolerance_mm = 0.0;
-  EXPECT_TRUE(has_key(plan_finishing(part, ball(0.5), o).problems, "chord_tolerance_mm"));
+  EXPECT_TRUE(has_key(plan_finishing(part, test::ball(0.5), o).problems, "chord_tolerance_mm"));
   o = PlanOptions{};
   o.scallop_mm = 0.0;
-  EXPECT_TRUE(has_key(plan_finishing(part, ball(0.5), o).problems, "scallop_mm"));
+  EXPECT_TRUE(has_key(plan_finishing(part, test::ball(0.5), o).problems, "scallop_mm"));
   o = PlanOptions{};
   o.r_min_mm = 10.0;
-  EXPECT_TRUE(has_key(plan_finishing(part, ball(0.5), o).problems, "r_min_mm"));
+  EXPECT_TRUE(has_key(plan_finishing(part, test::ball(0.5), o).problems, "r_min_mm"));
   o = PlanOptions{};
   o.linking.clearance_mm = 0.0;
-  EXPECT_TRUE(has_key(plan_finishing(part, ball(0.5), o).problems, "linking.clearance_mm"));
-  const PlanResult big = plan_finishing(part, ball(5.0), PlanOptions{});
+  EXPECT_TRUE(has_key(plan_finishing(part, test::ball(0.5), o).problems, "linking.clearance_mm"));
+  const PlanResult big = plan_finishing(part, test::ball(5.0), PlanOptions{});
   EXPECT_FALSE(big.ok);
   EXPECT_TRUE(has_key(big.problems, "tool.radius_mm"));
 }
@@ -218,7 +209,7 @@ TEST(Plan, D2FinishingPlanIsFastAndLinked) {
   const auto d = helicam::test::d2();
   for (const auto& [part, R] : {std::pair{test::cam(d), 3.0}, std::pair{test::gear(d), 0.5}}) {
     const auto t0 = std::chrono::steady_clock::now();
-    const PlanResult res = plan_finishing(part, ball(R), PlanOptions{});
+    const PlanResult res = plan_finishing(part, test::ball(R), PlanOptions{});
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     ASSERT_TRUE(res.ok);
     EXPECT_LT(secs, 10.0);

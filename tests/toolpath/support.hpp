@@ -6,12 +6,23 @@
 
 #include "../support/designs.hpp"
 #include "helicam/surface/part_faces.hpp"
+#include "helicam/toolpath/tool.hpp"
 #include "helicam/toolpath/toolpath.hpp"
 
 namespace helicam::toolpath::test {
 
 inline surface::PartFaces cam(const drive::DriveDesign& d) { return surface::wave_generator_faces(d); }
 inline surface::PartFaces gear(const drive::DriveDesign& d) { return surface::end_face_gear_faces(d); }
+
+/// A ball end mill of radius R with a neck just under it and a shank of at least `min_shank_mm`.
+inline Tool ball(double R, double min_shank_mm = 3.0) {
+  Tool t;
+  t.radius_mm = R;
+  t.flute_length_mm = std::max(2.0 * R, 1.0);
+  t.neck_radius_mm = 0.9 * R;
+  t.shank_radius_mm = std::max(min_shank_mm, R);
+  return t;
+}
 
 /// Smallest distance from q to the exact part flanks: exact closest points on every flank (edges included).
 inline double exact_distance(const surface::PartFaces& part, const Eigen::Vector3d& q) {

@@ -11,15 +11,6 @@
 namespace helicam::toolpath {
 namespace {
 
-Tool ball(double R) {
-  Tool t;
-  t.radius_mm = R;
-  t.flute_length_mm = std::max(2.0 * R, 1.0);
-  t.neck_radius_mm = 0.9 * R;
-  t.shank_radius_mm = std::max(1.5, R);
-  return t;
-}
-
 TEST(ToolAxis, GearGrooveBisectorLeansHalfTheFlankAngleDifference) {
   const auto d = helicam::test::d2();
   const surface::PartFaces gear = test::gear(d);
@@ -38,13 +29,13 @@ TEST(ToolAxis, FixedAxisIsThePartAxisAndBisectorPlansBoundTheAxisStep) {
   const surface::PartFaces gear = test::gear(d);
   PlanOptions fixed;
   fixed.r_max_mm = 30.5;
-  const PlanResult f = plan_finishing(gear, ball(0.5), fixed);
+  const PlanResult f = plan_finishing(gear, test::ball(0.5, 1.5), fixed);
   ASSERT_TRUE(f.ok);
   for (const Pose& p : f.path.poses) ASSERT_LT((p.axis - Eigen::Vector3d::UnitZ()).norm(), 1e-12);
   PlanOptions bisector = fixed;
   bisector.axis = GrooveBisector{};
   bisector.smoothing.max_step_rad = 0.03;
-  const PlanResult b = plan_finishing(gear, ball(0.5), bisector);
+  const PlanResult b = plan_finishing(gear, test::ball(0.5, 1.5), bisector);
   ASSERT_TRUE(b.ok);
   EXPECT_LE(b.stats.max_axis_step_rad, 0.03 + 1e-12);
   EXPECT_LE(max_axis_step_rad(b.path.poses, b.path.moves), 0.03 + 1e-12);

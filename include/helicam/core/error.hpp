@@ -17,6 +17,12 @@ struct Diagnostic {
   std::string message;  ///< what is wrong and what is allowed
 };
 
+/// A number as diagnostics print it: the shortest text that reads back to the same double.
+std::string format_number(double value);
+
+/// A problem with the option or field `key` (no file yet; a job reader adds it), value formatted.
+Diagnostic problem(std::string key, double value, std::string message);
+
 /// "file:line:col: key = value: message", leaving out the parts that are unknown.
 std::string format(const Diagnostic& diagnostic);
 

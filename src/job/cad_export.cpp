@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "helicam/cad/carrier.hpp"
 #include "helicam/cad/part_solid.hpp"
 #include "helicam/cad/step_file.hpp"
 #include "helicam/core/error.hpp"
@@ -89,6 +90,34 @@ CadExport export_parts(const Job& job, const fs::path& out_dir, const CadExportO
     check_options.self_intersections = false;  // the tessellation is a graph over (r, phi): it cannot self-cross
     row.mesh_watertight = mesh::check_mesh(tess.mesh, check_options).ok();
     mesh::write_stl(tess.mesh, staging.file(row.name + ".stl"), row.name);
+    row.step_file = out_dir / (row.name + ".step");
+    row.stl_file = out_dir / (row.name + ".stl");
+    result.parts.push_back(std::move(row));
+  }
+  {
+    // The carrier: exact planes and cylinders, so its STEP is exact and its mesh deviation is the sagitta.
+    const drive::DriveDesign& d = job.design;
+    const cad::CarrierOptions& c = job.carrier;
+    PartExport row;
+    row.name = cad::carrier_name();
+    const double r_in = d.R_f_mm - c.inner_rim_mm;
+    const double r_out = d.R_a_mm + c.outer_rim_mm;
+    row.exact_volume_mm3 = c.thickness_mm * (core::pi * (r_out * r_out - r_in * r_in) -
+                                             d.z_O * 0.5 * d.tooth_width_rad * (d.R_a_mm * d.R_a_mm - d.R_f_mm * d.R_f_mm));
+    const cad::PartSolid solid = cad::build_carrier_solid(d, c);
+    const cad::SolidReport& report = solid.report();
+    row.faces = report.faces;
+    row.volume_mm3 = report.volume_mm3;
+    row.area_mm2 = report.area_mm2;
+    row.solid_valid = report.valid && report.closed;
+    cad::write_step(solid, staging.file(row.name + ".step"), row.name);
+    const cad::CarrierMesh m = cad::carrier_mesh(solid, options.mesh_tolerance_mm);
+    row.triangles = m.triangle_count();
+    row.mesh_deviation_mm = m.max_deviation_mm;
+    mesh::MeshCheckOptions check_options;
+    check_options.self_intersections = false;
+    row.mesh_watertight = mesh::check_mesh(m.mesh, check_options).ok();
+    mesh::write_stl(m.mesh, staging.file(row.name + ".stl"), row.name);
     row.step_file = out_dir / (row.name + ".step");
     row.stl_file = out_dir / (row.name + ".stl");
     result.parts.push_back(std::move(row));

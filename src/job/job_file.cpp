@@ -40,7 +40,7 @@ drive::DesignSpec read_design(TableReader& t) {
   return s;
 }
 
-surface::PartBodyOptions read_parts(TableReader& t) {
+surface::PartBodyOptions read_parts(TableReader& t, cad::CarrierOptions& carrier) {
   surface::PartBodyOptions o;
   struct Key {
     const char* name;
@@ -53,7 +53,10 @@ surface::PartBodyOptions read_parts(TableReader& t) {
                       {"gear_crest_truncation_mm", &o.gear_crest_truncation_mm},
                       {"cam_root_clearance_mm", &o.cam_root_clearance_mm},
                       {"gear_root_clearance_mm", &o.gear_root_clearance_mm},
-                      {"tooth_tip_radius_mm", &o.tooth_tip_radius_mm}};
+                      {"tooth_tip_radius_mm", &o.tooth_tip_radius_mm},
+                      {"carrier_thickness_mm", &carrier.thickness_mm},
+                      {"carrier_inner_rim_mm", &carrier.inner_rim_mm},
+                      {"carrier_outer_rim_mm", &carrier.outer_rim_mm}};
   std::vector<std::string> names;
   for (const Key& k : keys) names.emplace_back(k.name);
   t.reject_unknown(names);
@@ -320,11 +323,26 @@ Job parse_job(std::string_view text, const std::string& source) {
   static const toml::table no_parts;
   const toml::table* parts_table = root["parts"].as_table();
   TableReader parts_reader(parts_table ? *parts_table : no_parts, "parts", text, source);
-  const surface::PartBodyOptions parts = read_parts(parts_reader);
-  if (result.design) parts_reader.add_located(surface::check_part_options(*result.design, parts));
+  cad::CarrierOptions carrier;
+  const surface::PartBodyOptions parts = read_parts(parts_reader, carrier);
+  if (result.design) {
+    parts_reader.add_located(surface::check_part_options(*result.design, parts));
+    std::vector<Diagnostic> carrier_problems;
+    if (!(std::isfinite(carrier.thickness_mm) && carrier.thickness_mm > 0.0)) {
+      carrier_problems.push_back(core::problem("carrier_thickness_mm", carrier.thickness_mm, "must be a length > 0 mm"));
+    }
+    if (!(std::isfinite(carrier.inner_rim_mm) && carrier.inner_rim_mm > 0.0 && carrier.inner_rim_mm < result.design->R_f_mm)) {
+      carrier_problems.push_back(core::problem("carrier_inner_rim_mm", carrier.inner_rim_mm,
+                                               fmt::format("must be > 0 mm and < R_f_mm = {}", result.design->R_f_mm)));
+    }
+    if (!(std::isfinite(carrier.outer_rim_mm) && carrier.outer_rim_mm > 0.0)) {
+      carrier_problems.push_back(core::problem("carrier_outer_rim_mm", carrier.outer_rim_mm, "must be a length > 0 mm"));
+    }
+    parts_reader.add_located(carrier_problems);
+  }
   problems.insert(problems.end(), parts_reader.problems().begin(), parts_reader.problems().end());
 
-  Job job{source, result.design.value_or(drive::DriveDesign{}), parts, {}, {}};
+  Job job{source, result.design.value_or(drive::DriveDesign{}), parts, carrier, {}, {}};
   job.tools = read_tools(root["tool"].as_array(), text, source, problems);
   if (result.design && parts_reader.problems().empty()) {
     job.operations = read_operations(root["operation"].as_array(), job, text, source, problems);

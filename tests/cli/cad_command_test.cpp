@@ -30,7 +30,7 @@ TEST(CadCommand, WritesStepAndStlForEveryPart) {
   const fs::path out = fresh_dir("d2") / "nested";
   const auto r = run_command(kExe + " cad samples/d2.toml --out " + out.string(), kSource);
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  for (const char* part : {"wave_generator", "end_face_gear", "oscillating_tooth"}) {
+  for (const char* part : {"wave_generator", "end_face_gear", "oscillating_tooth", "carrier"}) {
     for (const char* ext : {".step", ".stl"}) {
       const fs::path file = out / (std::string(part) + ext);
       ASSERT_TRUE(fs::exists(file)) << file;
@@ -38,7 +38,7 @@ TEST(CadCommand, WritesStepAndStlForEveryPart) {
     }
     EXPECT_NE(r.out.find(part), std::string::npos);
   }
-  EXPECT_EQ(entries(out), 6u);  // no staging folder or temporary left
+  EXPECT_EQ(entries(out), 8u);  // no staging folder or temporary left
   EXPECT_NE(r.out.find("solid valid, mesh watertight"), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find("INVALID"), std::string::npos) << r.out;
   // The theoretical sharp gear root cannot be cut by a ball: the run says so.

@@ -37,8 +37,8 @@ struct CadExport {
   std::vector<std::string> notes;  ///< what the parts cannot be as designed (e.g. sharp roots a ball cannot cut)
 };
 
-/// Builds, checks and writes DIR/<part>.step and DIR/<part>.stl for the wave generator, the end face gear and
-/// the oscillating tooth. DIR is created when missing. Throws core::InvalidInput for options out of range or an
+/// Builds, checks and writes DIR/<part>.step and DIR/<part>.stl for the wave generator, the end face gear,
+/// the oscillating tooth and the carrier. DIR is created when missing. Throws core::InvalidInput for options out of range or an
 /// output directory that cannot be created or written, core::IoError when writing fails; nothing is left behind.
 CadExport export_parts(const Job& job, const std::filesystem::path& out_dir, const CadExportOptions& options = {});
 

@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "helicam/drive/drive_design.hpp"
+#include "helicam/cad/carrier.hpp"
 #include "helicam/collision/check_toolpath.hpp"
 #include "helicam/collision/response.hpp"
 #include "helicam/surface/part_faces.hpp"
@@ -47,6 +48,7 @@ struct Job {
   std::string source;          ///< the file name (or label) the job came from, as diagnostics print it
   drive::DriveDesign design;   ///< the validated design of table [design]
   surface::PartBodyOptions parts;  ///< table [parts]: body sizes, crest truncations, root clearances (defaults when absent)
+  cad::CarrierOptions carrier;     ///< table [parts], keys carrier_*: the carrier's thickness and rims
   std::vector<NamedTool> tools;    ///< tables [[tool]]
   std::vector<Operation> operations;  ///< tables [[operation]], in file order
 

@@ -51,6 +51,8 @@ std::string part_name(surface::PartKind kind) {
     case surface::PartKind::WaveGenerator: return "wave_generator";
     case surface::PartKind::EndFaceGear: return "end_face_gear";
     case surface::PartKind::OscillatingTooth: return "oscillating_tooth";
+    case surface::PartKind::ToothFrontEnd: return "tooth_front_end";
+    case surface::PartKind::ToothRearEnd: return "tooth_rear_end";
   }
   return "part";
 }

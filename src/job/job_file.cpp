@@ -146,12 +146,15 @@ std::vector<Operation> read_operations(const toml::array* tables, const Job& job
                       "rapids", "clearance_mm", "retract_mm", "lead_radius_mm", "feed_mm_per_min",
                       "rapid_mm_per_min", "on_gouge", "gouge_tolerance_mm", "body_clearance_mm"});
     t.require("name", "names the operation's output files");
-    t.require("part", "\"wave_generator\" or \"end_face_gear\"");
+    t.require("part", "\"wave_generator\", \"end_face_gear\", \"tooth_front_end\" or \"tooth_rear_end\"");
     t.require("tool", "the name of a [[tool]]");
     Operation op;
     op.name = t.text("name", "the operation's name").value_or("");
-    if (const auto part = t.choice("part", {"wave_generator", "end_face_gear"})) {
-      op.part = *part == "wave_generator" ? surface::PartKind::WaveGenerator : surface::PartKind::EndFaceGear;
+    if (const auto part = t.choice("part", {"wave_generator", "end_face_gear", "tooth_front_end", "tooth_rear_end"})) {
+      op.part = *part == "wave_generator"    ? surface::PartKind::WaveGenerator
+                : *part == "end_face_gear"   ? surface::PartKind::EndFaceGear
+                : *part == "tooth_front_end" ? surface::PartKind::ToothFrontEnd
+                                             : surface::PartKind::ToothRearEnd;
     }
     op.tool = t.text("tool", "the name of a [[tool]]").value_or("");
     const NamedTool* tool = nullptr;
@@ -230,9 +233,7 @@ std::vector<Operation> read_operations(const toml::array* tables, const Job& job
       }
     }
     if (tool) {
-      const surface::PartFaces part = op.part == surface::PartKind::WaveGenerator
-                                          ? surface::wave_generator_faces(job.design, job.parts)
-                                          : surface::end_face_gear_faces(job.design, job.parts);
+      const surface::PartFaces part = part_faces(job, op.part);
       std::vector<Diagnostic> found;
       for (Diagnostic d : toolpath::validate(plan, tool->tool, part)) {
         if (d.key.rfind("tool.", 0) == 0) continue;  // reported with the [[tool]] itself
@@ -349,6 +350,17 @@ Job parse_job(std::string_view text, const std::string& source) {
   }
   if (!problems.empty() || !result.design) throw core::InvalidInput(std::move(problems));
   return job;
+}
+
+surface::PartFaces part_faces(const Job& job, surface::PartKind kind) {
+  switch (kind) {
+    case surface::PartKind::WaveGenerator: return surface::wave_generator_faces(job.design, job.parts);
+    case surface::PartKind::EndFaceGear: return surface::end_face_gear_faces(job.design, job.parts);
+    case surface::PartKind::OscillatingTooth: return surface::oscillating_tooth_faces(job.design, job.parts);
+    case surface::PartKind::ToothFrontEnd: return surface::tooth_end_faces(job.design, surface::ToothEnd::Front, job.parts);
+    case surface::PartKind::ToothRearEnd: return surface::tooth_end_faces(job.design, surface::ToothEnd::Rear, job.parts);
+  }
+  throw std::logic_error("unknown part kind");
 }
 
 const toolpath::Tool& Job::tool_of(const Operation& op) const {

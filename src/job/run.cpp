@@ -26,11 +26,6 @@ using nlohmann::json;
 
 namespace {
 
-surface::PartFaces faces_of(const Job& job, surface::PartKind kind) {
-  return kind == surface::PartKind::WaveGenerator ? surface::wave_generator_faces(job.design, job.parts)
-                                                  : surface::end_face_gear_faces(job.design, job.parts);
-}
-
 /// Path lengths by what the machine does on them [mm].
 void measure_lengths(const toolpath::Toolpath& path, OperationSummary& s) {
   for (std::size_t i = 0; i + 1 < path.poses.size(); ++i) {
@@ -119,7 +114,7 @@ class Checkers {
   const collision::GougeChecker& of(surface::PartKind kind) {
     auto& slot = checkers_[kind];
     if (!slot) {
-      surface::PartFaces part = faces_of(job_, kind);
+      surface::PartFaces part = part_faces(job_, kind);
       const mesh::TessellationResult tess = mesh::tessellate(part);
       slot = std::make_unique<collision::GougeChecker>(std::move(part), tess);
     }

@@ -101,6 +101,51 @@ double tooth_length_mm(const drive::DriveDesign& d, const PartBodyOptions& optio
          wedge_extent(drive::tooth_front_profile(d), -1.0);
 }
 
+namespace {
+
+/// The tooth's end profiles with the part options applied: rear (vertex at 0, rising away) and front
+/// (vertex at 0, falling away).
+std::pair<AngularProfile, AngularProfile> tooth_ends(const drive::DriveDesign& d, const PartBodyOptions& options) {
+  AngularProfile rear = drive::tooth_rear_profile(d);
+  AngularProfile front = drive::tooth_front_profile(d);
+  if (options.cam_root_clearance_mm > 0.0) rear = drive::truncated_below(rear, options.cam_root_clearance_mm);
+  if (options.tooth_tip_radius_mm > 0.0) {
+    front = round_tip(front, d.R_f_mm, d.R_a_mm, options.tooth_tip_radius_mm).profile;
+  }
+  if (options.gear_root_clearance_mm > 0.0) front = drive::truncated_above(front, -options.gear_root_clearance_mm);
+  return {std::move(rear), std::move(front)};
+}
+
+}  // namespace
+
+PartFaces tooth_end_faces(const drive::DriveDesign& d, ToothEnd end, const PartBodyOptions& options) {
+  auto [rear, front] = tooth_ends(d, options);
+  PartFaces part;
+  part.part = end == ToothEnd::Rear ? PartKind::ToothRearEnd : PartKind::ToothFrontEnd;
+  part.r_inner_mm = d.R_f_mm;
+  part.r_outer_mm = d.R_a_mm;
+  part.full_turn = false;
+  part.phi_begin_rad = -0.5 * d.tooth_width_rad;
+  part.phi_end_rad = 0.5 * d.tooth_width_rad;
+  AngularProfile face = end == ToothEnd::Rear ? mirrored(rear) : std::move(front);
+  if (end == ToothEnd::Rear) {
+    for (auto& seg : face.segments) {  // turned over: z -> -z
+      seg.z_begin_mm = -seg.z_begin_mm;
+      seg.pitch_mm_per_rad = -seg.pitch_mm_per_rad;
+    }
+  }
+  const double depth = wedge_extent(face, -1.0);
+  part.lower = {std::nullopt, -(depth + options.tooth_body_mm)};
+  part.upper = {std::move(face), 0.0};
+  add_bound_faces(part, part.upper, true, end);
+  part.closing = {{ClosingKind::InnerCylinder, d.R_f_mm},
+                  {ClosingKind::OuterCylinder, d.R_a_mm},
+                  {ClosingKind::BottomPlane, part.lower.z_mm},
+                  {ClosingKind::SidePlaneStart, part.phi_begin_rad},
+                  {ClosingKind::SidePlaneEnd, part.phi_end_rad}};
+  return part;
+}
+
 PartFaces oscillating_tooth_faces(const drive::DriveDesign& d, const PartBodyOptions& options) {
   PartFaces part;
   part.part = PartKind::OscillatingTooth;
@@ -109,13 +154,7 @@ PartFaces oscillating_tooth_faces(const drive::DriveDesign& d, const PartBodyOpt
   part.full_turn = false;
   part.phi_begin_rad = -0.5 * d.tooth_width_rad;
   part.phi_end_rad = 0.5 * d.tooth_width_rad;
-  AngularProfile rear = drive::tooth_rear_profile(d);
-  AngularProfile front = drive::tooth_front_profile(d);
-  if (options.cam_root_clearance_mm > 0.0) rear = drive::truncated_below(rear, options.cam_root_clearance_mm);
-  if (options.tooth_tip_radius_mm > 0.0) {
-    front = round_tip(front, d.R_f_mm, d.R_a_mm, options.tooth_tip_radius_mm).profile;
-  }
-  if (options.gear_root_clearance_mm > 0.0) front = drive::truncated_above(front, -options.gear_root_clearance_mm);
+  auto [rear, front] = tooth_ends(d, options);
   part.lower = {std::move(rear), 0.0};
   part.upper = {std::move(front), tooth_length_mm(d, options)};
   add_bound_faces(part, part.lower, false, ToothEnd::Rear);

@@ -1,6 +1,7 @@
 #include "helicam/toolpath/linking.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <sstream>
 
@@ -103,6 +104,13 @@ std::vector<Eigen::Vector3d> lead_arc(const PartFaces& part, double R, const Pos
 }  // namespace
 
 double max_upper_mm(const PartFaces& part, double a, double b) {
+  if (!part.full_turn) {
+    // A sector part has material only inside its angular extent.
+    if (a > b) std::swap(a, b);
+    a = std::max(a, part.phi_begin_rad);
+    b = std::min(b, part.phi_end_rad);
+    if (a > b) return -std::numeric_limits<double>::infinity();
+  }
   double z = std::max(part.upper.z_at(a), part.upper.z_at(b));
   if (part.upper.profile) {
     std::vector<double> bp;

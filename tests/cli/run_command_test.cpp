@@ -27,17 +27,18 @@ TEST(RunCommand, WritesToolpathsGougeReportsAndTheReport) {
   const fs::path out = fresh_dir("small");
   const auto r = run_command(kExe + " run tests/data/run-small.toml --out " + out.string(), kSource);
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
-  for (const char* f : {"cam.toolpath.csv", "cam.gouge.json", "gear.toolpath.csv", "gear.gouge.json", "report.json"}) {
+  for (const char* f : {"cam.toolpath.csv", "cam.gouge.json", "gear.toolpath.csv", "gear.gouge.json",
+                        "tooth_front.toolpath.csv", "tooth_rear.toolpath.csv", "report.json"}) {
     EXPECT_TRUE(fs::exists(out / f)) << f;
   }
-  EXPECT_EQ(std::distance(fs::directory_iterator(out), fs::directory_iterator()), 5);
+  EXPECT_EQ(std::distance(fs::directory_iterator(out), fs::directory_iterator()), 9);
   const auto report = nlohmann::json::parse(slurp(out / "report.json"));
   EXPECT_TRUE(report["ok"].get<bool>());
-  ASSERT_EQ(report["operations"].size(), 2u);
+  ASSERT_EQ(report["operations"].size(), 4u);
   for (const auto& op : report["operations"]) {
     EXPECT_TRUE(op["ok"].get<bool>()) << op.dump();
     EXPECT_GT(op["passes"].get<int>(), 2);
-    EXPECT_GT(op["cut_length_mm"].get<double>(), 100.0);
+    EXPECT_GT(op["cut_length_mm"].get<double>(), 10.0);
     EXPECT_LE(op["worst_gouge_mm"].get<double>(), 0.5e-3);
     EXPECT_GT(op["machining_time_min"].get<double>(), 0.0);
   }

@@ -147,3 +147,35 @@ TEST(PartFaces, OptionsThatCutThroughTheToothAreRejected) {
 
 }  // namespace
 }  // namespace helicam::surface
+
+namespace helicam::surface {
+namespace {
+
+TEST(PartFaces, ToothEndSetupsPutEachEndFaceUp) {
+  const drive::DriveDesign d = test::d2();
+  const PartFaces tooth = oscillating_tooth_faces(d);
+  const double L = tooth_length_mm(d);
+  for (const ToothEnd end : {ToothEnd::Front, ToothEnd::Rear}) {
+    const PartFaces setup = tooth_end_faces(d, end);
+    ASSERT_EQ(setup.flanks.size(), 2u);
+    for (const Flank& f : setup.flanks) EXPECT_EQ(f.surface.outward, +1);
+    ASSERT_EQ(setup.edges.size(), 1u);
+    EXPECT_TRUE(setup.edges[0].convex);
+    EXPECT_NEAR(setup.edges[0].z_mm, 0.0, 1e-15);  // the tip at z = 0
+    // The same surface as on the tooth: front as is (shifted by L), rear turned over (x, y, z) -> (x, -y, -z).
+    for (double phi = -0.07; phi <= 0.07; phi += 0.005) {
+      if (end == ToothEnd::Front) {
+        EXPECT_NEAR(setup.upper.z_at(phi), tooth.upper.z_at(phi) - L, 1e-12);
+      } else {
+        EXPECT_NEAR(setup.upper.z_at(-phi), -tooth.lower.z_at(phi), 1e-12);
+      }
+    }
+    // Wedge plus a body of tooth_body_mm under its feet: volume = ring * w * (body + depth / 2).
+    const double depth = end == ToothEnd::Front ? d.h_mm : d.h_mm * d.U / d.z_E;
+    const double ring = 0.5 * (45.0 * 45.0 - 30.0 * 30.0);
+    EXPECT_NEAR(volume_mm3(setup), ring * d.tooth_width_rad * (10.0 + 0.5 * depth), 1e-9);
+  }
+}
+
+}  // namespace
+}  // namespace helicam::surface

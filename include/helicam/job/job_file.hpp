@@ -33,7 +33,7 @@ enum class AxisChoice {
 /// A finishing operation of table [[operation]].
 struct Operation {
   std::string name;                       ///< unique among the job's operations; names its output files
-  surface::PartKind part = surface::PartKind::WaveGenerator;  ///< the part it cuts
+  surface::PartKind part = surface::PartKind::WaveGenerator;  ///< the part (or tooth end setup) it cuts
   std::string tool;                       ///< name of a [[tool]]
   toolpath::PlanOptions plan;             ///< strategy, tolerances, flanks, linking; the axis policy set from `axis`
   AxisChoice axis = AxisChoice::Fixed;    ///< how the tool axis is chosen
@@ -55,6 +55,9 @@ struct Job {
   /// The tool an operation names (validated to exist).
   const toolpath::Tool& tool_of(const Operation& op) const;
 };
+
+/// The exact faces of a part of the job's drive, in the frame it is machined in.
+surface::PartFaces part_faces(const Job& job, surface::PartKind kind);
 
 /// Parses and validates job text. `source` names it in diagnostics. Throws core::InvalidInput listing every
 /// problem (syntax, unknown keys, wrong types, missing keys, out-of-range values, inconsistent designs).

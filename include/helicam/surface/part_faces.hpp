@@ -17,6 +17,8 @@ enum class PartKind {
   WaveGenerator,     ///< face cam with U waves
   EndFaceGear,       ///< end face gear with z_E teeth
   OscillatingTooth,  ///< one oscillating tooth, rear end (cam side) and front end (gear side)
+  ToothFrontEnd,     ///< the tooth set up for machining its front end: front end up, body below
+  ToothRearEnd,      ///< the tooth turned over for machining its rear end: rear end up, body below
 };
 
 enum class ToothEnd { None, Rear, Front };
@@ -95,6 +97,12 @@ std::vector<core::Diagnostic> check_part_options(const drive::DriveDesign& d, co
 PartFaces wave_generator_faces(const drive::DriveDesign& d, const PartBodyOptions& options = {});
 PartFaces end_face_gear_faces(const drive::DriveDesign& d, const PartBodyOptions& options = {});
 PartFaces oscillating_tooth_faces(const drive::DriveDesign& d, const PartBodyOptions& options = {});
+
+/// One end of the oscillating tooth as a machining setup, in the frame of that setup: the end face up with its
+/// tip at z = 0 and the tooth body below, down to a plane tooth_body_mm under the end's lowest point (the body
+/// as the fixture holds it). The front end keeps the tooth frame's angles; the rear end is turned over about
+/// the x axis ((x, y, z) -> (x, -y, -z), so phi -> -phi). `end` is ToothEnd::Front or ToothEnd::Rear.
+PartFaces tooth_end_faces(const drive::DriveDesign& d, ToothEnd end, const PartBodyOptions& options = {});
 
 /// Length of the oscillating tooth from its rear vertex to its front vertex [mm].
 double tooth_length_mm(const drive::DriveDesign& d, const PartBodyOptions& options = {});

@@ -16,6 +16,7 @@ helicam_module(surface
 add_subdirectory(mesh)
 add_subdirectory(cad)
 add_subdirectory(toolpath)
+add_subdirectory(verify)
 add_subdirectory(collision)
 
 helicam_module(job

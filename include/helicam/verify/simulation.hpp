@@ -1,0 +1,84 @@
+#pragma once
+/// \file Material-removal simulation on a height field over the part's face plane, and the deviation of the
+/// simulated surface from the exact design surface. The machined faces of the cam and the gear are height
+/// fields z(x, y) over the annulus R_f <= r <= R_a, so a grid of vertical dexels in the part frame holds the
+/// stock exactly at each cell centre. The tool cuts with its real shape: the ball, and the flute, neck and
+/// shank cylinders above it along its (possibly tilted) axis. Part frame, mm.
+
+#include <cstddef>
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "helicam/surface/part_faces.hpp"
+#include "helicam/toolpath/tool.hpp"
+
+namespace helicam::verify {
+
+/// Where the tool is: ball centre and unit tool axis (toward the holder), in the part frame.
+struct ToolPosition {
+  Eigen::Vector3d center_mm = Eigen::Vector3d::Zero();
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
+};
+
+/// A rectangle of the face plane [mm].
+struct Region {
+  double x_min_mm = 0.0, x_max_mm = 0.0, y_min_mm = 0.0, y_max_mm = 0.0;
+};
+
+struct SimulationOptions {
+  double cell_mm = 0.02;              ///< grid spacing [mm], > 0
+  std::optional<Region> region;       ///< simulate only this part of the face; default: the whole annulus
+  double stock_allowance_mm = 0.05;   ///< stock above the design surface before finishing (vertical) [mm], > 0
+  int threads = 0;                    ///< threads, 0: all cores; the result is the same whatever the count
+};
+
+/// The stock: heights at cell centres over the square that holds the annulus; cells outside the annulus
+/// are not simulated.
+struct HeightField {
+  double x0_mm = 0.0, y0_mm = 0.0;  ///< centre of cell (0, 0) [mm]
+  double cell_mm = 0.0;
+  int nx = 0, ny = 0;
+  std::vector<double> z_mm;         ///< row-major (iy * nx + ix); NaN outside the annulus
+  std::vector<double> design_z_mm;  ///< exact design height at the cell centre; NaN outside
+  std::vector<float> normal_z;      ///< z component of the design's unit normal at the cell (converts height to normal deviation)
+  std::vector<int> flank;           ///< index of the design flank under the cell, -1 outside
+
+  Eigen::Vector2d center_of(int ix, int iy) const { return {x0_mm + ix * cell_mm, y0_mm + iy * cell_mm}; }
+};
+
+/// Builds the stock of a part's face: design height plus the allowance on every cell of the annulus.
+HeightField make_stock(const surface::PartFaces& part, const SimulationOptions& options = {});
+
+/// Cuts the stock with the tool at every position (the positions must be close enough that the ball's
+/// sweep between them is represented: see motion_step_mm). Deterministic whatever the thread count.
+void cut(HeightField& stock, const toolpath::Tool& tool, const std::vector<ToolPosition>& positions,
+         const SimulationOptions& options = {});
+
+/// Largest spacing of positions along a move for which the sweep between them leaves at most max_error_mm
+/// of false material under a ball of radius R: sqrt(8 R e) [mm].
+double motion_step_mm(double ball_radius_mm, double max_error_mm);
+
+/// Deviation of the simulated surface from the design, measured along the design normal at each cell:
+/// d = (z_sim - z_design) n_z; > 0 material left, < 0 gouge.
+struct DeviationReport {
+  double max_gouge_mm = 0.0;         ///< deepest cut below the design (>= 0; 0: none) [mm]
+  double max_scallop_mm = 0.0;       ///< most material left inside the reachable band [mm]
+  double mean_scallop_mm = 0.0;      ///< mean material left inside the band [mm]
+  double max_outside_band_mm = 0.0;  ///< most material left outside the band (the roots), capped by the allowance [mm]
+  bool outside_band_capped = false;  ///< some cell outside the band was never cut: the residual there is >= the allowance
+  std::size_t cells = 0;             ///< cells compared
+  std::size_t band_cells = 0;        ///< cells inside the reachable band
+  std::size_t uncut_band_cells = 0;  ///< cells of the band the tool never touched
+  double uncut_band_area_mm2 = 0.0;  ///< their area [mm^2]
+  Eigen::Vector2d worst_gouge_xy = Eigen::Vector2d::Zero();  ///< where the deepest gouge is [mm]
+  std::vector<float> deviation_mm;   ///< per cell (NaN outside), for display
+};
+
+/// Which cells are inside the reachable band: band[i] true where the ball can reach the design surface
+/// (the caller derives it, e.g. from toolpath reachability). Empty: every cell counts as band.
+DeviationReport deviation(const HeightField& simulated, const SimulationOptions& options,
+                          const std::vector<bool>& band = {});
+
+}  // namespace helicam::verify

@@ -1,0 +1,243 @@
+#include "helicam/verify/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Geometry>
+#include <fmt/format.h>
+
+#include "helicam/core/error.hpp"
+#include "helicam/core/parallel.hpp"
+#include "helicam/core/units.hpp"
+
+namespace helicam::verify {
+
+namespace {
+
+constexpr int kTile = 16;  // cells per tile side; tiles carry the highest stock in them, to skip them fast
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+void check(const SimulationOptions& o) {
+  std::vector<core::Diagnostic> p;
+  if (!(std::isfinite(o.cell_mm) && o.cell_mm > 0.0)) p.push_back(core::problem("cell_mm", o.cell_mm, "must be > 0 mm"));
+  if (!(std::isfinite(o.stock_allowance_mm) && o.stock_allowance_mm > 0.0)) {
+    p.push_back(core::problem("stock_allowance_mm", o.stock_allowance_mm, "must be > 0 mm"));
+  }
+  if (!p.empty()) throw core::InvalidInput(std::move(p));
+}
+
+/// A cylinder piece of the tool above the ball: axis from p0 along a for length L, radius rho.
+struct Piece {
+  Eigen::Vector3d p0;
+  Eigen::Vector3d a;
+  double length = 0.0;
+  double rho = 0.0;
+  double z_low = 0.0;  ///< no point of the piece is lower [mm]
+};
+
+/// Lowest z of the piece on the vertical line through (x, y), or +inf when the line misses it.
+double lowest_on_piece(const Piece& c, double x, double y) {
+  const Eigen::Vector3d w(x - c.p0.x(), y - c.p0.y(), 0.0);
+  const double wa = w.dot(c.a);
+  const double az = c.a.z();
+  // Axial slab 0 <= wa + tau az <= L, with tau = z - p0.z (az > 0 for a tool pointing up).
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  if (az > 1e-12) {
+    lo = -wa / az;
+    hi = (c.length - wa) / az;
+  } else if (wa < 0.0 || wa > c.length) {
+    return std::numeric_limits<double>::infinity();
+  }
+  // Radial: A tau^2 + B tau + C <= 0.
+  const double A = 1.0 - az * az;
+  const double B = -2.0 * az * wa;
+  const double C = w.squaredNorm() - wa * wa - c.rho * c.rho;
+  if (A < 1e-12) {
+    if (C > 0.0) return std::numeric_limits<double>::infinity();
+  } else {
+    const double disc = B * B - 4.0 * A * C;
+    if (disc < 0.0) return std::numeric_limits<double>::infinity();
+    const double s = std::sqrt(disc);
+    lo = std::max(lo, (-B - s) / (2.0 * A));
+    hi = std::min(hi, (-B + s) / (2.0 * A));
+  }
+  return lo <= hi ? c.p0.z() + lo : std::numeric_limits<double>::infinity();
+}
+
+}  // namespace
+
+double motion_step_mm(double ball_radius_mm, double max_error_mm) { return std::sqrt(8.0 * ball_radius_mm * max_error_mm); }
+
+HeightField make_stock(const surface::PartFaces& part, const SimulationOptions& o) {
+  check(o);
+  if (part.lower.profile || !part.upper.profile) {
+    throw core::InvalidInput({core::problem("part", 0.0, "the simulation needs a part whose face is its upper bound "
+                                                         "over a flat bottom (cam, gear, a tooth end setup)")});
+  }
+  HeightField f;
+  f.cell_mm = o.cell_mm;
+  const double extent = part.r_outer_mm + o.cell_mm;
+  const Region box = o.region.value_or(Region{-extent, extent, -extent, extent});
+  if (!(box.x_max_mm > box.x_min_mm && box.y_max_mm > box.y_min_mm)) {
+    throw core::InvalidInput({core::problem("region", box.x_max_mm - box.x_min_mm, "must be a non-empty rectangle")});
+  }
+  f.nx = static_cast<int>(std::ceil((box.x_max_mm - box.x_min_mm) / o.cell_mm)) + 1;
+  f.ny = static_cast<int>(std::ceil((box.y_max_mm - box.y_min_mm) / o.cell_mm)) + 1;
+  f.x0_mm = box.x_min_mm;
+  f.y0_mm = box.y_min_mm;
+  const std::size_t n = static_cast<std::size_t>(f.nx) * f.ny;
+  f.z_mm.assign(n, kNaN);
+  f.design_z_mm.assign(n, kNaN);
+  f.normal_z.assign(n, 0.0f);
+  f.flank.assign(n, -1);
+  const drive::AngularProfile& profile = *part.upper.profile;
+  const std::size_t per = profile.segments.size();
+  core::parallel_for(static_cast<std::size_t>(f.ny), o.threads, [&](std::size_t iy) {
+    for (int ix = 0; ix < f.nx; ++ix) {
+      const Eigen::Vector2d c = f.center_of(ix, static_cast<int>(iy));
+      const double r = c.norm();
+      if (r < part.r_inner_mm || r > part.r_outer_mm) continue;
+      double phi = std::atan2(c.y(), c.x());
+      if (!part.full_turn) {
+        if (phi < part.phi_begin_rad || phi > part.phi_end_rad) continue;
+      } else {
+        phi = part.phi_begin_rad + std::fmod(phi - part.phi_begin_rad + 4.0 * core::two_pi, core::two_pi);
+      }
+      const std::size_t seg = profile.segment_index(phi);
+      const int copy = profile.period_rad > 0.0
+                           ? static_cast<int>(std::floor((phi - profile.phi_begin_rad()) / profile.period_rad))
+                           : 0;
+      const std::size_t i = iy * static_cast<std::size_t>(f.nx) + static_cast<std::size_t>(ix);
+      const double design = part.upper.z_at(phi);
+      const double p = profile.segments[seg].pitch_mm_per_rad;
+      f.design_z_mm[i] = design;
+      f.z_mm[i] = design + o.stock_allowance_mm;
+      f.normal_z[i] = static_cast<float>(r / std::hypot(r, p));
+      f.flank[i] = copy * static_cast<int>(per) + static_cast<int>(seg);
+    }
+  });
+  return f;
+}
+
+void cut(HeightField& f, const toolpath::Tool& tool, const std::vector<ToolPosition>& positions,
+         const SimulationOptions& o) {
+  check(o);
+  const double R = tool.radius_mm;
+  const int tiles_x = (f.nx + kTile - 1) / kTile;
+  const int tiles_y = (f.ny + kTile - 1) / kTile;
+  std::vector<double> tile_max(static_cast<std::size_t>(tiles_x) * tiles_y, -std::numeric_limits<double>::infinity());
+  for (int iy = 0; iy < f.ny; ++iy) {
+    for (int ix = 0; ix < f.nx; ++ix) {
+      const double z = f.z_mm[static_cast<std::size_t>(iy) * f.nx + ix];
+      if (!std::isnan(z)) {
+        double& m = tile_max[static_cast<std::size_t>(iy / kTile) * tiles_x + ix / kTile];
+        m = std::max(m, z);
+      }
+    }
+  }
+  // The tool's pieces above the ball (flute, neck, shank, holder), each with its largest radius.
+  std::vector<toolpath::ToolSection> sections;
+  for (const toolpath::ToolSection& s : toolpath::envelope(tool)) {
+    if (s.part != toolpath::ToolPart::Ball && s.z_end_mm > s.z_begin_mm) sections.push_back(s);
+  }
+  const auto cell_index = [&](int ix, int iy) { return static_cast<std::size_t>(iy) * f.nx + ix; };
+
+  // Threads own bands of tile rows, so no two threads touch the same cell or tile.
+  const int bands = std::max(1, std::min(core::resolve_threads(o.threads), tiles_y));
+  core::parallel_for(static_cast<std::size_t>(bands), bands, [&](std::size_t band) {
+    const int ty0 = static_cast<int>(band) * tiles_y / bands;
+    const int ty1 = static_cast<int>(band + 1) * tiles_y / bands;
+    std::vector<Piece> pieces;
+    for (const ToolPosition& pos : positions) {
+      const Eigen::Vector3d a = pos.axis.normalized();
+      const Eigen::Vector3d tip = pos.center_mm - R * a;
+      pieces.clear();
+      double reach = R;  // xy radius of everything that can cut at this position
+      for (const toolpath::ToolSection& s : sections) {
+        Piece p;
+        p.p0 = tip + s.z_begin_mm * a;
+        p.a = a;
+        p.length = s.z_end_mm - s.z_begin_mm;
+        p.rho = std::max(s.r_begin_mm, s.r_end_mm);
+        const double sideways = p.rho * std::sqrt(std::max(0.0, 1.0 - a.z() * a.z()));
+        p.z_low = std::min(p.p0.z(), p.p0.z() + p.length * a.z()) - sideways;
+        pieces.push_back(p);
+        reach = std::max(reach, std::hypot(p.p0.x() - pos.center_mm.x(), p.p0.y() - pos.center_mm.y()) + p.rho +
+                                    p.length * std::sqrt(std::max(0.0, 1.0 - a.z() * a.z())));
+      }
+      const double cx = pos.center_mm.x();
+      const double cy = pos.center_mm.y();
+      const int tx_lo = std::max(0, static_cast<int>(std::floor((cx - reach - f.x0_mm) / f.cell_mm)) / kTile);
+      const int tx_hi = std::min(tiles_x - 1, static_cast<int>(std::floor((cx + reach - f.x0_mm) / f.cell_mm)) / kTile);
+      const int ty_lo = std::max(ty0, static_cast<int>(std::floor((cy - reach - f.y0_mm) / f.cell_mm)) / kTile);
+      const int ty_hi = std::min(ty1 - 1, static_cast<int>(std::floor((cy + reach - f.y0_mm) / f.cell_mm)) / kTile);
+      for (int ty = ty_lo; ty <= ty_hi; ++ty) {
+        for (int tx = tx_lo; tx <= tx_hi; ++tx) {
+          double& tmax = tile_max[static_cast<std::size_t>(ty) * tiles_x + tx];
+          // Lowest the tool can be over this tile: the ball's bottom over the tile's nearest point, the pieces' lows.
+          const double x_lo = f.x0_mm + tx * kTile * f.cell_mm - 0.5 * f.cell_mm;
+          const double y_lo = f.y0_mm + ty * kTile * f.cell_mm - 0.5 * f.cell_mm;
+          const double dx = std::max({0.0, x_lo - cx, cx - (x_lo + kTile * f.cell_mm)});
+          const double dy = std::max({0.0, y_lo - cy, cy - (y_lo + kTile * f.cell_mm)});
+          const double d2 = dx * dx + dy * dy;
+          double low = d2 < R * R ? pos.center_mm.z() - std::sqrt(R * R - d2) : std::numeric_limits<double>::infinity();
+          for (const Piece& p : pieces) low = std::min(low, p.z_low);
+          if (!(low < tmax)) continue;
+          double new_max = -std::numeric_limits<double>::infinity();
+          const int ix1 = std::min(f.nx, (tx + 1) * kTile);
+          const int iy1 = std::min(f.ny, (ty + 1) * kTile);
+          for (int iy = ty * kTile; iy < iy1; ++iy) {
+            for (int ix = tx * kTile; ix < ix1; ++ix) {
+              double& z = f.z_mm[cell_index(ix, iy)];
+              if (std::isnan(z)) continue;
+              const double x = f.x0_mm + ix * f.cell_mm;
+              const double y = f.y0_mm + iy * f.cell_mm;
+              const double e2 = (x - cx) * (x - cx) + (y - cy) * (y - cy);
+              if (e2 < R * R) z = std::min(z, pos.center_mm.z() - std::sqrt(R * R - e2));
+              for (const Piece& p : pieces) {
+                if (p.z_low < z) z = std::min(z, lowest_on_piece(p, x, y));
+              }
+              new_max = std::max(new_max, z);
+            }
+          }
+          tmax = new_max;
+        }
+      }
+    }
+  });
+}
+
+DeviationReport deviation(const HeightField& f, const SimulationOptions& o, const std::vector<bool>& band) {
+  DeviationReport r;
+  r.deviation_mm.assign(f.z_mm.size(), std::numeric_limits<float>::quiet_NaN());
+  double sum = 0.0;
+  double deepest = 0.0;
+  for (std::size_t i = 0; i < f.z_mm.size(); ++i) {
+    if (std::isnan(f.z_mm[i])) continue;
+    const double d = (f.z_mm[i] - f.design_z_mm[i]) * f.normal_z[i];
+    r.deviation_mm[i] = static_cast<float>(d);
+    ++r.cells;
+    const bool uncut = f.z_mm[i] >= f.design_z_mm[i] + o.stock_allowance_mm;
+    if (-d > deepest) {
+      deepest = -d;
+      r.worst_gouge_xy = f.center_of(static_cast<int>(i % f.nx), static_cast<int>(i / f.nx));
+    }
+    if (band.empty() || band[i]) {
+      ++r.band_cells;
+      r.max_scallop_mm = std::max(r.max_scallop_mm, d);
+      sum += std::max(d, 0.0);
+      if (uncut) ++r.uncut_band_cells;
+    } else {
+      r.max_outside_band_mm = std::max(r.max_outside_band_mm, d);
+      r.outside_band_capped = r.outside_band_capped || uncut;
+    }
+  }
+  r.max_gouge_mm = deepest;
+  r.mean_scallop_mm = r.band_cells ? sum / static_cast<double>(r.band_cells) : 0.0;
+  r.uncut_band_area_mm2 = static_cast<double>(r.uncut_band_cells) * f.cell_mm * f.cell_mm;
+  return r;
+}
+
+}  // namespace helicam::verify

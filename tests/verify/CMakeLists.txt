@@ -1,0 +1,4 @@
+# Tests of module verify.
+helicam_test(verify_tests
+  SOURCES simulation_test.cpp
+  DEPS helicam::verify)

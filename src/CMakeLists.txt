@@ -18,6 +18,7 @@ add_subdirectory(cad)
 add_subdirectory(toolpath)
 add_subdirectory(verify)
 add_subdirectory(collision)
+add_subdirectory(preview)
 
 helicam_module(job
   SOURCES job/table_reader.cpp job/job_file.cpp job/report_json.cpp job/staging.cpp job/cad_export.cpp

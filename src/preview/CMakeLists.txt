@@ -1,0 +1,13 @@
+# Module preview: VTK XML files (.vtp, .vtm) ParaView opens and off-screen PNG pictures. VTK stays inside
+# (linked PRIVATE; no VTK type in include/helicam/preview/).
+find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML RenderingCore RenderingOpenGL2 IOImage FiltersCore)
+find_package(X11 REQUIRED)
+
+helicam_module(preview
+  SOURCES vtk_polydata.cpp part_preview.cpp toolpath_preview.cpp tool_preview.cpp multiblock.cpp
+          job_preview.cpp render_png.cpp
+  PUBLIC_DEPS helicam::mesh helicam::toolpath helicam::collision
+  PRIVATE_DEPS ${VTK_LIBRARIES} X11::X11)
+# VTK's headers come through its imported targets, hence SYSTEM: the warnings stay ours.
+# Mandatory for rendering: registers the OpenGL2 implementations of the render window and mappers.
+vtk_module_autoinit(TARGETS helicam_preview MODULES ${VTK_LIBRARIES})

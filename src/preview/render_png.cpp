@@ -1,0 +1,267 @@
+#include "helicam/preview/render_png.hpp"
+
+#include <X11/Xlib.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <string>
+
+#include <vtkActor.h>
+#include <vtkCamera.h>
+#include <vtkCellArray.h>
+#include <vtkCellData.h>
+#include <vtkDataArray.h>
+#include <vtkIntArray.h>
+#include <vtkLookupTable.h>
+#include <vtkPNGWriter.h>
+#include <vtkPointData.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkPolyDataNormals.h>
+#include <vtkProperty.h>
+#include <vtkRenderWindow.h>
+#include <vtkRenderer.h>
+#include <vtkWindowToImageFilter.h>
+
+#include "helicam/core/atomic_file.hpp"
+#include "helicam/core/error.hpp"
+#include "vtk_polydata.hpp"
+
+namespace helicam::preview {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+void check_render_options(const RenderOptions& o, const JobPreview& job) {
+  std::vector<core::Diagnostic> problems;
+  if (o.width_px < 16 || o.width_px > 8192) problems.push_back(core::problem("width_px", o.width_px, "the image width must be in [16, 8192] px"));
+  if (o.height_px < 16 || o.height_px > 8192) problems.push_back(core::problem("height_px", o.height_px, "the image height must be in [16, 8192] px"));
+  if (!(o.elevation_rad > 0.0 && o.elevation_rad <= kPi / 2)) {
+    problems.push_back(core::problem("elevation_rad", o.elevation_rad, "the view elevation must be in (0, pi/2] rad"));
+  }
+  if (!std::isfinite(o.azimuth_rad)) problems.push_back(core::problem("azimuth_rad", o.azimuth_rad, "the azimuth must be finite"));
+  if (!(o.line_width_px > 0.0) || !std::isfinite(o.line_width_px)) {
+    problems.push_back(core::problem("line_width_px", o.line_width_px, "the line width must be > 0 px"));
+  }
+  if (o.operation < -1 || o.operation >= static_cast<int>(job.operations.size())) {
+    problems.push_back(core::problem("operation", o.operation,
+                                     "the operation must be -1 (all) or an index below " + std::to_string(job.operations.size())));
+  }
+  if (!problems.empty()) throw core::InvalidInput(std::move(problems));
+}
+
+/// The lines of `data` without its rapid runs (cell data "feed_kind" == 0); points and point data kept.
+void drop_rapids(vtkPolyData* data) {
+  auto* feed = vtkIntArray::SafeDownCast(data->GetCellData()->GetArray("feed_kind"));
+  vtkCellArray* lines = data->GetLines();
+  if (feed == nullptr || lines == nullptr) return;
+  auto kept = vtkSmartPointer<vtkCellArray>::New();
+  auto kept_feed = vtkSmartPointer<vtkIntArray>::New();
+  kept_feed->SetName("feed_kind");
+  auto* pass = vtkIntArray::SafeDownCast(data->GetCellData()->GetArray("pass"));
+  auto kept_pass = vtkSmartPointer<vtkIntArray>::New();
+  kept_pass->SetName("pass");
+  vtkIdType n = 0;
+  const vtkIdType* ids = nullptr;
+  vtkIdType cell = 0;
+  for (lines->InitTraversal(); lines->GetNextCell(n, ids) != 0; ++cell) {
+    if (feed->GetValue(cell) == static_cast<int>(toolpath::FeedKind::Rapid)) continue;
+    kept->InsertNextCell(n, ids);
+    kept_feed->InsertNextValue(feed->GetValue(cell));
+    kept_pass->InsertNextValue(pass != nullptr ? pass->GetValue(cell) : -1);
+  }
+  data->SetLines(kept);
+  data->GetCellData()->Initialize();
+  data->GetCellData()->AddArray(kept_feed);
+  data->GetCellData()->AddArray(kept_pass);
+}
+
+std::string array_names(vtkPolyData* data) {
+  std::string out;
+  for (vtkFieldData* fd : {static_cast<vtkFieldData*>(data->GetPointData()), static_cast<vtkFieldData*>(data->GetCellData())}) {
+    for (int i = 0; i < fd->GetNumberOfArrays(); ++i) {
+      const char* name = fd->GetArrayName(i);
+      if (name == nullptr || out.find(std::string(" ") + name + ",") != std::string::npos) continue;
+      out += std::string(" ") + name + ",";
+    }
+  }
+  if (!out.empty()) out.pop_back();
+  return out;
+}
+
+vtkSmartPointer<vtkActor> surface_actor(const vtkSmartPointer<vtkPolyData>& data, double r, double g, double b,
+                                        double opacity) {
+  auto normals = vtkSmartPointer<vtkPolyDataNormals>::New();
+  normals->SetInputData(data);
+  normals->SetFeatureAngle(30.0);
+  normals->SplittingOn();
+  normals->ConsistencyOff();
+  normals->AutoOrientNormalsOff();
+  auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+  mapper->SetInputConnection(normals->GetOutputPort());
+  mapper->ScalarVisibilityOff();
+  auto actor = vtkSmartPointer<vtkActor>::New();
+  actor->SetMapper(mapper);
+  actor->GetProperty()->SetColor(r, g, b);
+  actor->GetProperty()->SetOpacity(opacity);
+  return actor;
+}
+
+void grow(double bounds[6], const double b[6]) {
+  for (int k = 0; k < 3; ++k) {
+    bounds[2 * k] = std::min(bounds[2 * k], b[2 * k]);
+    bounds[2 * k + 1] = std::max(bounds[2 * k + 1], b[2 * k + 1]);
+  }
+}
+
+}  // namespace
+
+bool display_available() {
+  const char* name = std::getenv("DISPLAY");
+  if (name == nullptr || *name == '\0') return false;
+  Display* display = XOpenDisplay(name);
+  if (display == nullptr) return false;
+  XCloseDisplay(display);
+  return true;
+}
+
+RenderStats render_png(const std::filesystem::path& png, const JobPreview& job, const RenderOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  check_render_options(options, job);
+  detail::check_options(options.sampling);
+  if (!display_available()) {
+    const char* name = std::getenv("DISPLAY");
+    const std::string why = (name == nullptr || *name == '\0') ? std::string("DISPLAY is not set")
+                                                               : "the X display " + std::string(name) + " does not answer";
+    throw core::IoError(png.string() + ": cannot render the preview picture: no X display (" + why +
+                        "); run the command under a virtual one: xvfb-run -a -s \"-screen 0 1024x768x24\" <command>");
+  }
+
+  auto renderer = vtkSmartPointer<vtkRenderer>::New();
+  renderer->SetBackground(1.0, 1.0, 1.0);
+  RenderStats stats;
+  double part_bounds[6] = {1, -1, 1, -1, 1, -1};
+  double all_bounds[6] = {1, -1, 1, -1, 1, -1};
+  bool have_part = false, have_any = false;
+
+  for (const PartPreview& part : job.parts) {
+    const vtkSmartPointer<vtkPolyData> data = detail::part_polydata(part.mesh, {});
+    if (data->GetNumberOfCells() == 0) continue;
+    renderer->AddActor(surface_actor(data, 0.78, 0.78, 0.80, 1.0));
+    double b[6];
+    data->GetBounds(b);
+    if (!have_part) std::copy(b, b + 6, part_bounds); else grow(part_bounds, b);
+    if (!have_any) std::copy(b, b + 6, all_bounds); else grow(all_bounds, b);
+    have_part = have_any = true;
+  }
+
+  for (std::size_t i = 0; i < job.operations.size(); ++i) {
+    if (options.operation >= 0 && static_cast<std::size_t>(options.operation) != i) continue;
+    const OperationPreview& op = job.operations[i];
+    ToolpathAnnotations notes;
+    notes.report = op.report ? &*op.report : nullptr;
+    notes.clearance_mm = op.clearance_mm;
+    vtkSmartPointer<vtkPolyData> path = detail::toolpath_polydata(op.toolpath, notes, options.sampling);
+    if (!options.show_rapids) drop_rapids(path);
+    vtkDataArray* scalars = path->GetPointData()->GetArray(options.color_by.c_str());
+    const bool on_points = scalars != nullptr;
+    if (scalars == nullptr) scalars = path->GetCellData()->GetArray(options.color_by.c_str());
+    if (scalars == nullptr) {
+      core::Diagnostic d;
+      d.key = "color_by";
+      d.value = options.color_by;
+      d.message = "the toolpath of operation " + op.name + " has no such array; it has:" + array_names(path);
+      throw core::InvalidInput({d});
+    }
+    stats.toolpath_points += static_cast<std::size_t>(path->GetNumberOfPoints());
+    if (path->GetNumberOfPoints() > 0) {
+      double b[6];
+      path->GetBounds(b);
+      if (!have_any) std::copy(b, b + 6, all_bounds); else grow(all_bounds, b);
+      have_any = true;
+    }
+    double range[2];
+    scalars->GetRange(range, scalars->GetNumberOfComponents() > 1 ? -1 : 0);
+    if (!(range[1] > range[0])) {
+      range[0] -= 0.5;
+      range[1] += 0.5;
+    }
+    auto lut = vtkSmartPointer<vtkLookupTable>::New();
+    lut->SetHueRange(0.667, 0.0);
+    lut->SetNanColor(0.3, 0.3, 0.3, 1.0);
+    lut->SetVectorModeToMagnitude();
+    lut->SetTableRange(range);
+    lut->Build();
+    auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+    mapper->SetInputData(path);
+    mapper->SetLookupTable(lut);
+    mapper->ScalarVisibilityOn();
+    if (on_points) mapper->SetScalarModeToUsePointFieldData(); else mapper->SetScalarModeToUseCellFieldData();
+    mapper->SelectColorArray(options.color_by.c_str());
+    mapper->SetScalarRange(range);
+    mapper->UseLookupTableScalarRangeOff();
+    auto actor = vtkSmartPointer<vtkActor>::New();
+    actor->SetMapper(mapper);
+    actor->GetProperty()->SetLineWidth(static_cast<float>(options.line_width_px));
+    actor->GetProperty()->LightingOff();
+    renderer->AddActor(actor);
+
+    if (options.show_tools && op.tool && !op.tool_poses.empty()) {
+      const vtkSmartPointer<vtkPolyData> tool = detail::tool_polydata(*op.tool, op.toolpath, op.tool_poses, options.sampling);
+      renderer->AddActor(surface_actor(tool, 0.45, 0.55, 0.75, 0.55));
+    }
+  }
+
+  // Look down at the parts (or everything when there is no part) from elevation / azimuth, fit to them.
+  vtkCamera* camera = renderer->GetActiveCamera();
+  const double* fit = have_part ? part_bounds : all_bounds;
+  if (have_any) {
+    const Eigen::Vector3d c(0.5 * (fit[0] + fit[1]), 0.5 * (fit[2] + fit[3]), 0.5 * (fit[4] + fit[5]));
+    const Eigen::Vector3d d(std::cos(options.elevation_rad) * std::cos(options.azimuth_rad),
+                            std::cos(options.elevation_rad) * std::sin(options.azimuth_rad), std::sin(options.elevation_rad));
+    Eigen::Vector3d up = Eigen::Vector3d::UnitZ() - d.z() * d;
+    if (up.norm() < 1e-6) up = Eigen::Vector3d(-std::cos(options.azimuth_rad), -std::sin(options.azimuth_rad), 0.0);
+    const Eigen::Vector3d eye = c + d;
+    camera->SetFocalPoint(c.x(), c.y(), c.z());
+    camera->SetPosition(eye.x(), eye.y(), eye.z());
+    camera->SetViewUp(up.x(), up.y(), up.z());
+    double b[6];
+    std::copy(fit, fit + 6, b);
+    renderer->ResetCamera(b);
+    renderer->ResetCameraClippingRange();
+  }
+
+  auto catcher = vtkSmartPointer<detail::VtkErrorCatcher>::New();
+  auto window = vtkSmartPointer<vtkRenderWindow>::New();
+  catcher->watch(window);
+  window->SetOffScreenRendering(1);
+  window->SetMultiSamples(0);
+  window->SetSize(options.width_px, options.height_px);
+  window->AddRenderer(renderer);
+  window->Render();
+
+  auto grab = vtkSmartPointer<vtkWindowToImageFilter>::New();
+  catcher->watch(grab);
+  grab->SetInput(window);
+  grab->ReadFrontBufferOff();
+  grab->SetInputBufferTypeToRGB();
+  grab->Update();
+
+  core::AtomicFile file(png);
+  auto writer = vtkSmartPointer<vtkPNGWriter>::New();
+  catcher->watch(writer);
+  writer->SetInputConnection(grab->GetOutputPort());
+  writer->SetFileName(file.temp_path().c_str());
+  writer->Write();
+  if (catcher->has_error() || writer->GetErrorCode() != 0) {
+    throw core::IoError(png.string() + ": cannot render or write the preview picture" +
+                        (catcher->has_error() ? ": " + catcher->first_error() : std::string()));
+  }
+  window->Finalize();
+  file.commit();
+  stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return stats;
+}
+
+}  // namespace helicam::preview

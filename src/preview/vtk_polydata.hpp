@@ -1,0 +1,50 @@
+#pragma once
+// Private to module preview: the VTK data sets the writers and the renderer share, and the VTK plumbing
+// (errors caught through observers instead of VTK's output window, XML writing to a file name).
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <vtkCommand.h>
+#include <vtkObject.h>
+#include <vtkPolyData.h>
+#include <vtkSmartPointer.h>
+
+#include "helicam/mesh/tessellate.hpp"
+#include "helicam/preview/preview_options.hpp"
+#include "helicam/preview/toolpath_preview.hpp"
+#include "helicam/toolpath/tool.hpp"
+#include "helicam/toolpath/toolpath.hpp"
+
+namespace helicam::preview::detail {
+
+/// Collects VTK error and warning messages of the objects it watches, so that none reaches stderr.
+class VtkErrorCatcher : public vtkCommand {
+ public:
+  static VtkErrorCatcher* New() { return new VtkErrorCatcher; }
+  void Execute(vtkObject* caller, unsigned long event, void* data) override;
+  /// Observes errors and warnings of `object`.
+  void watch(vtkObject* object);
+  bool has_error() const { return !errors.empty(); }
+  std::string first_error() const { return errors.empty() ? std::string() : errors.front(); }
+
+  std::vector<std::string> errors;
+  std::vector<std::string> warnings;
+};
+
+void check_options(const PreviewOptions& options);
+
+vtkSmartPointer<vtkPolyData> part_polydata(const mesh::TriMesh& mesh, const std::vector<mesh::FaceRef>& faces);
+vtkSmartPointer<vtkPolyData> toolpath_polydata(const toolpath::Toolpath& path, const ToolpathAnnotations& notes,
+                                               const PreviewOptions& options);
+vtkSmartPointer<vtkPolyData> tool_polydata(const toolpath::Tool& tool, const toolpath::Toolpath& path,
+                                           const std::vector<std::size_t>& poses, const PreviewOptions& options);
+std::size_t tool_triangle_count_of(const toolpath::Tool& tool, const PreviewOptions& options);
+
+/// Writes `data` as VTK XML PolyData to `file` (any name; used with AtomicFile::temp_path()). `target` names
+/// the file in error messages. Throws core::IoError.
+void write_vtp(const vtkSmartPointer<vtkPolyData>& data, const std::filesystem::path& file,
+               const std::filesystem::path& target, const PreviewOptions& options);
+
+}  // namespace helicam::preview::detail

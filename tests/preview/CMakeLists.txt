@@ -1,0 +1,16 @@
+# Tests of module preview. Every written file is read back through VTK's own readers.
+find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML IOImage)
+
+helicam_test(preview_tests
+  SOURCES part_preview_test.cpp toolpath_preview_test.cpp tool_preview_test.cpp job_preview_test.cpp
+          render_png_no_display_test.cpp
+  DEPS helicam::preview helicam::surface VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
+
+# The picture needs an X display: this program runs under Xvfb.
+add_executable(preview_png_tests render_png_test.cpp)
+target_link_libraries(preview_png_tests PRIVATE helicam::preview helicam::surface VTK::CommonCore
+                      VTK::CommonDataModel VTK::IOImage GTest::gtest_main)
+target_compile_definitions(preview_png_tests PRIVATE HELICAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+helicam_warnings(preview_png_tests)
+add_test(NAME preview_png COMMAND xvfb-run -a -s "-screen 0 1024x768x24" $<TARGET_FILE:preview_png_tests>)
+set_tests_properties(preview_png PROPERTIES TIMEOUT 300)

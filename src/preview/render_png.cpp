@@ -164,9 +164,10 @@ RenderStats render_png(const std::filesystem::path& png, const JobPreview& job, 
     notes.clearance_mm = op.clearance_mm;
     vtkSmartPointer<vtkPolyData> path = detail::toolpath_polydata(op.toolpath, notes, options.sampling);
     if (!options.show_rapids) drop_rapids(path);
-    vtkDataArray* scalars = path->GetPointData()->GetArray(options.color_by.c_str());
-    const bool on_points = scalars != nullptr;
-    if (scalars == nullptr) scalars = path->GetCellData()->GetArray(options.color_by.c_str());
+    // Cell data first: a run's feed kind and pass colour the whole polyline, without a blend at its start.
+    vtkDataArray* scalars = path->GetCellData()->GetArray(options.color_by.c_str());
+    const bool on_points = scalars == nullptr;
+    if (scalars == nullptr) scalars = path->GetPointData()->GetArray(options.color_by.c_str());
     if (scalars == nullptr) {
       core::Diagnostic d;
       d.key = "color_by";
@@ -210,6 +211,10 @@ RenderStats render_png(const std::filesystem::path& png, const JobPreview& job, 
     if (options.show_tools && op.tool && !op.tool_poses.empty()) {
       const vtkSmartPointer<vtkPolyData> tool = detail::tool_polydata(*op.tool, op.toolpath, op.tool_poses, options.sampling);
       renderer->AddActor(surface_actor(tool, 0.45, 0.55, 0.75, 0.55));
+      double b[6];
+      tool->GetBounds(b);
+      if (!have_any) std::copy(b, b + 6, all_bounds); else grow(all_bounds, b);
+      have_any = true;
     }
   }
 
@@ -229,6 +234,7 @@ RenderStats render_png(const std::filesystem::path& png, const JobPreview& job, 
     double b[6];
     std::copy(fit, fit + 6, b);
     renderer->ResetCamera(b);
+    camera->Zoom(1.2);  // ResetCamera fits the bounding sphere, which leaves a wide margin around a flat part
     renderer->ResetCameraClippingRange();
   }
 
@@ -262,6 +268,26 @@ RenderStats render_png(const std::filesystem::path& png, const JobPreview& job, 
   file.commit();
   stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return stats;
+}
+
+OperationPictures render_operation_pngs(const std::filesystem::path& dir, const std::string& stem,
+                                        const JobPreview& job, const RenderOptions& options) {
+  if (stem.empty() || file_name_part(stem) != stem) {
+    core::Diagnostic d;
+    d.key = "stem";
+    d.value = stem;
+    d.message = "the picture file stem must be a non-empty file name of [A-Za-z0-9._-]";
+    throw core::InvalidInput({d});
+  }
+  OperationPictures out;
+  RenderOptions one = options;
+  for (std::size_t i = 0; i < job.operations.size(); ++i) {
+    one.operation = static_cast<int>(i);
+    const std::filesystem::path png = dir / (stem + "_" + file_name_part(job.operations[i].name) + ".png");
+    out.stats.push_back(render_png(png, job, one));
+    out.files.push_back(png);
+  }
+  return out;
 }
 
 }  // namespace helicam::preview

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 
 #include <vtkImageData.h>
 #include <vtkPNGReader.h>
@@ -14,6 +15,14 @@
 
 namespace helicam::preview {
 namespace {
+
+/// Copies a picture to $HELICAM_PREVIEW_KEEP (a folder) when set, to look at it.
+void keep(const std::filesystem::path& png) {
+  if (const char* dir = std::getenv("HELICAM_PREVIEW_KEEP")) {
+    std::filesystem::copy_file(png, std::filesystem::path(dir) / png.filename(),
+                               std::filesystem::copy_options::overwrite_existing);
+  }
+}
 
 struct Picture {
   int width = 0, height = 0, components = 0;
@@ -69,6 +78,7 @@ TEST(RenderPng, PictureOfTheRequestedSizeAndNotBlank) {
   const RenderStats stats = render_png(dir / "finish.png", job, o);
   RecordProperty("render_seconds", std::to_string(stats.seconds));
   EXPECT_GT(stats.toolpath_points, 50u);
+  keep(dir / "finish.png");
   const Picture p = read_png(dir / "finish.png");
   EXPECT_EQ(p.width, 640);
   EXPECT_EQ(p.height, 400);
@@ -89,10 +99,34 @@ TEST(RenderPng, ColourByPassWithoutRapidsAndOnlyAToolpath) {
   o.operation = 0;
   o.elevation_rad = 3.14159265358979323846 / 2;  // straight down
   render_png(dir / "top.png", job, o);
+  keep(dir / "top.png");
   const Picture p = read_png(dir / "top.png");
   EXPECT_EQ(p.width, 300);
   EXPECT_EQ(p.height, 500);
   EXPECT_GT(p.variance, 1.0);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(RenderPng, OnePicturePerOperation) {
+  const std::filesystem::path dir = testing::scratch_dir("png_ops");
+  JobPreview job = d2_job();
+  job.operations.push_back(job.operations[0]);
+  job.operations.back().name = "finish 2";
+  job.operations.back().tool.reset();
+  RenderOptions o;
+  o.width_px = 200;
+  o.height_px = 150;
+  o.color_by = "contact_r_mm";
+  const OperationPictures pics = render_operation_pngs(dir, "d2", job, o);
+  ASSERT_EQ(pics.files.size(), 2u);
+  EXPECT_EQ(pics.files[0], dir / "d2_finish.png");
+  EXPECT_EQ(pics.files[1], dir / "d2_finish_2.png");
+  for (const auto& f : pics.files) {
+    const Picture p = read_png(f);
+    EXPECT_EQ(p.width, 200);
+    EXPECT_EQ(p.height, 150);
+    EXPECT_GT(p.variance, 100.0);
+  }
   std::filesystem::remove_all(dir);
 }
 

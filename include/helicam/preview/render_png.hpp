@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "helicam/preview/job_preview.hpp"
 #include "helicam/preview/preview_options.hpp"
@@ -39,5 +40,17 @@ bool display_available();
 /// says to run under xvfb-run -a -s "-screen 0 1024x768x24" <command>) or the file cannot be written;
 /// core::InvalidInput for options out of range or a color_by array the toolpath does not have.
 RenderStats render_png(const std::filesystem::path& png, const JobPreview& job, const RenderOptions& options = {});
+
+/// The pictures of render_operation_pngs(), in operation order.
+struct OperationPictures {
+  std::vector<std::filesystem::path> files;  ///< <dir>/<stem>_<operation>.png (names as file_name_part())
+  std::vector<RenderStats> stats;            ///< per picture
+};
+
+/// One picture per operation (all parts, that operation's toolpath and tool), otherwise as render_png();
+/// options.operation is ignored. Throws as render_png(), and core::InvalidInput for a stem that is not a
+/// plain file name.
+OperationPictures render_operation_pngs(const std::filesystem::path& dir, const std::string& stem,
+                                        const JobPreview& job, const RenderOptions& options = {});
 
 }  // namespace helicam::preview

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <mutex>
 #include <string>
 
 #include <vtkActor.h>
@@ -117,20 +118,52 @@ void grow(double bounds[6], const double b[6]) {
 
 }  // namespace
 
-bool display_available() {
+namespace {
+
+/// One X connection per process, opened on first use and kept open. Xvfb (as xvfb-run starts it) resets
+/// itself whenever its last client disconnects, and a window opened during that reset makes VTK abort; a
+/// connection that stays open for the life of the process means no reset can happen between two pictures.
+/// Every render window draws through it. Renders are serialized (Xlib is used from one thread at a time).
+struct XConnection {
+  std::mutex mutex;
+  std::string name;
+  Display* display = nullptr;
+};
+
+XConnection& x_connection() {
+  static XConnection connection;
+  return connection;
+}
+
+/// The shared connection to $DISPLAY, or nullptr when DISPLAY is unset or its server does not answer.
+/// Call with the connection's mutex held.
+Display* shared_display(XConnection& c) {
   const char* name = std::getenv("DISPLAY");
-  if (name == nullptr || *name == '\0') return false;
+  if (name == nullptr || *name == '\0') return nullptr;
+  if (c.display != nullptr && c.name == name) return c.display;
   Display* display = XOpenDisplay(name);
-  if (display == nullptr) return false;
-  XCloseDisplay(display);
-  return true;
+  if (display == nullptr) return nullptr;
+  c.display = display;  // a connection to an earlier $DISPLAY is left open: a window may still use it
+  c.name = name;
+  return display;
+}
+
+}  // namespace
+
+bool display_available() {
+  XConnection& c = x_connection();
+  const std::lock_guard<std::mutex> lock(c.mutex);
+  return shared_display(c) != nullptr;
 }
 
 RenderStats render_png(const std::filesystem::path& png, const JobPreview& job, const RenderOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   check_render_options(options, job);
   detail::check_options(options.sampling);
-  if (!display_available()) {
+  XConnection& connection = x_connection();
+  const std::lock_guard<std::mutex> lock(connection.mutex);
+  Display* display = shared_display(connection);
+  if (display == nullptr) {
     const char* name = std::getenv("DISPLAY");
     const std::string why = (name == nullptr || *name == '\0') ? std::string("DISPLAY is not set")
                                                                : "the X display " + std::string(name) + " does not answer";
@@ -241,6 +274,7 @@ RenderStats render_png(const std::filesystem::path& png, const JobPreview& job, 
   auto catcher = vtkSmartPointer<detail::VtkErrorCatcher>::New();
   auto window = vtkSmartPointer<vtkRenderWindow>::New();
   catcher->watch(window);
+  window->SetDisplayId(display);
   window->SetOffScreenRendering(1);
   window->SetMultiSamples(0);
   window->SetSize(options.width_px, options.height_px);

@@ -1,0 +1,396 @@
+#include "helicam/post/machine.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <optional>
+#include <set>
+#include <sstream>
+
+#include <Eigen/Geometry>
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+#include "helicam/core/error.hpp"
+
+namespace helicam::post {
+
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+std::string joined(const std::vector<std::string>& items) {
+  std::string out;
+  for (const auto& item : items) out += (out.empty() ? "" : ", ") + item;
+  return out;
+}
+
+/// Reads the keys of one table with their types; every problem becomes a located diagnostic (the same
+/// approach as the job file reader).
+class Reader {
+ public:
+  Reader(const toml::table& table, std::string name, std::string_view text, std::string source,
+         std::vector<core::Diagnostic>& problems, std::map<std::string, int>& lines)
+      : table_(table), name_(std::move(name)), text_(text), source_(std::move(source)), problems_(problems) {
+    for (const auto& [key, node] : table_) lines[name_ + "." + std::string(key.str())] = static_cast<int>(node.source().begin.line);
+    lines[name_] = static_cast<int>(table_.source().begin.line);
+  }
+
+  void reject_unknown(const std::vector<std::string>& known) {
+    for (const auto& [key, node] : table_) {
+      if (std::find(known.begin(), known.end(), key.str()) == known.end()) {
+        problem(std::string(key.str()), node, fmt::format("unknown key in [{}]; allowed keys: {}", name_, joined(known)));
+      }
+    }
+  }
+  void require(const char* key, const char* what) {
+    if (table_.get(key)) return;
+    core::Diagnostic d;
+    d.file = source_;
+    d.key = name_ + "." + key;
+    d.line = static_cast<int>(table_.source().begin.line);
+    d.message = fmt::format("missing: required in [{}] ({})", name_, what);
+    problems_.push_back(std::move(d));
+  }
+  std::optional<double> number(const char* key, const char* what) {
+    const toml::node* node = table_.get(key);
+    if (!node) return std::nullopt;
+    if (!node->is_number()) {
+      problem(key, *node, fmt::format("must be a number ({})", what));
+      return std::nullopt;
+    }
+    return node->value<double>();
+  }
+  std::optional<int> integer(const char* key, const char* what) {
+    const toml::node* node = table_.get(key);
+    if (!node) return std::nullopt;
+    const auto v = node->value_exact<int64_t>();
+    if (!v || *v < -1'000'000 || *v > 1'000'000) {
+      problem(key, *node, fmt::format("must be an integer with |value| <= 1000000 ({})", what));
+      return std::nullopt;
+    }
+    return static_cast<int>(*v);
+  }
+  std::optional<bool> boolean(const char* key, const char* what) {
+    const toml::node* node = table_.get(key);
+    if (!node) return std::nullopt;
+    if (const auto v = node->value_exact<bool>()) return v;
+    problem(key, *node, fmt::format("must be true or false ({})", what));
+    return std::nullopt;
+  }
+  std::optional<std::string> text(const char* key, const char* what) {
+    const toml::node* node = table_.get(key);
+    if (!node) return std::nullopt;
+    if (auto v = node->value_exact<std::string>()) return v;
+    problem(key, *node, fmt::format("must be a string ({})", what));
+    return std::nullopt;
+  }
+  std::optional<std::string> choice(const char* key, const std::vector<std::string>& allowed) {
+    const toml::node* node = table_.get(key);
+    if (!node) return std::nullopt;
+    const auto v = node->value_exact<std::string>();
+    if (v && std::find(allowed.begin(), allowed.end(), *v) != allowed.end()) return v;
+    std::vector<std::string> quoted;
+    for (const auto& a : allowed) quoted.push_back("\"" + a + "\"");
+    problem(key, *node, fmt::format("must be one of the strings {}", joined(quoted)));
+    return std::nullopt;
+  }
+  std::optional<Eigen::Vector3d> vector3(const char* key, const char* what) {
+    const toml::node* node = table_.get(key);
+    if (!node) return std::nullopt;
+    const toml::array* a = node->as_array();
+    if (!a || a->size() != 3 || !std::all_of(a->begin(), a->end(), [](const toml::node& n) { return n.is_number(); })) {
+      problem(key, *node, fmt::format("must be an array of three numbers ({})", what));
+      return std::nullopt;
+    }
+    return Eigen::Vector3d((*a)[0].value<double>().value(), (*a)[1].value<double>().value(), (*a)[2].value<double>().value());
+  }
+  std::optional<std::vector<std::string>> strings(const char* key, const char* what) {
+    const toml::node* node = table_.get(key);
+    if (!node) return std::nullopt;
+    const toml::array* a = node->as_array();
+    if (!a || !std::all_of(a->begin(), a->end(), [](const toml::node& n) { return n.is_string(); })) {
+      problem(key, *node, fmt::format("must be an array of strings ({})", what));
+      return std::nullopt;
+    }
+    std::vector<std::string> out;
+    for (const auto& n : *a) out.push_back(*n.value<std::string>());
+    return out;
+  }
+  const toml::table* subtable(const char* key) {
+    const toml::node* node = table_.get(key);
+    if (!node) return nullptr;
+    if (const toml::table* t = node->as_table()) return t;
+    problem(key, *node, "must be a table");
+    return nullptr;
+  }
+  /// A problem with the value at key (present).
+  void reject(const char* key, std::string message) { problem(key, *table_.get(key), std::move(message)); }
+  bool has(const char* key) const { return table_.get(key) != nullptr; }
+  const std::string& name() const { return name_; }
+
+ private:
+  void problem(const std::string& key, const toml::node& node, std::string message) {
+    core::Diagnostic d;
+    d.file = source_;
+    d.key = name_ + "." + key;
+    d.line = static_cast<int>(node.source().begin.line);
+    d.column = static_cast<int>(node.source().begin.column);
+    d.value = as_written(node);
+    d.message = std::move(message);
+    problems_.push_back(std::move(d));
+  }
+  std::string as_written(const toml::node& node) const {
+    const toml::source_region& where = node.source();
+    if (where.begin.line == where.end.line && where.end.column > where.begin.column) {
+      std::size_t start = 0;
+      for (toml::source_index line = 1; line < where.begin.line && start != std::string_view::npos; ++line) {
+        start = text_.find('\n', start);
+        if (start != std::string_view::npos) ++start;
+      }
+      if (start != std::string_view::npos) {
+        const std::string_view line_text = text_.substr(start, text_.find('\n', start) - start);
+        const std::size_t from = where.begin.column - 1;
+        if (from < line_text.size()) return std::string(line_text.substr(from, where.end.column - where.begin.column));
+      }
+    }
+    std::ostringstream out;
+    node.visit([&out](const auto& v) { out << v; });
+    return out.str();
+  }
+
+  const toml::table& table_;
+  std::string name_;
+  std::string_view text_;
+  std::string source_;
+  std::vector<core::Diagnostic>& problems_;
+};
+
+void read_dialect(Reader& r, Dialect& d, std::string_view text, const std::string& source,
+                  std::vector<core::Diagnostic>& problems, std::map<std::string, int>& lines, const toml::table& table) {
+  r.reject_unknown({"name", "extension", "decimals", "modal", "line_numbers", "line_prefix", "line_start", "line_step",
+                    "comment", "explicit_plus", "spaces", "program_start", "program_end", "rapid", "linear",
+                    "rapid_feed_word", "inverse_time_on", "units_per_minute_on", "feed_mode", "tool_change",
+                    "tool_length_on", "tool_length_off", "tcp_on", "tcp_off", "spindle_cw", "spindle_ccw",
+                    "spindle_off", "coolant_flood", "coolant_mist", "coolant_off", "dwell"});
+  r.require("name", "controller name");
+  r.require("extension", "G-code file extension");
+  r.require("feed_mode", "\"inverse_time_for_rotary\" or \"units_per_minute\"");
+  if (auto v = r.text("name", "controller name")) d.name = *v;
+  if (auto v = r.text("extension", "file extension without dot")) d.extension = *v;
+  if (auto v = r.boolean("modal", "leave out unchanged words")) d.modal = *v;
+  if (auto v = r.boolean("line_numbers", "number the blocks")) d.line_numbers = *v;
+  if (auto v = r.text("line_prefix", "text before block numbers")) d.line_prefix = *v;
+  if (auto v = r.integer("line_start", "first block number")) d.line_start = *v;
+  if (auto v = r.integer("line_step", "block number step")) d.line_step = *v;
+  if (auto v = r.choice("comment", {"paren", "semicolon"})) d.comment = *v == "paren" ? CommentStyle::Paren : CommentStyle::Semicolon;
+  if (auto v = r.boolean("explicit_plus", "write + before positive values")) d.explicit_plus = *v;
+  if (auto v = r.boolean("spaces", "space between words")) d.spaces = *v;
+  if (auto v = r.strings("program_start", "blocks before the first move")) d.program_start = *v;
+  if (auto v = r.strings("program_end", "blocks after the last move")) d.program_end = *v;
+  if (auto v = r.choice("feed_mode", {"inverse_time_for_rotary", "units_per_minute"}))
+    d.feed_mode = *v == "units_per_minute" ? FeedMode::UnitsPerMinute : FeedMode::InverseTimeForRotary;
+  const std::pair<const char*, std::string*> texts[] = {
+      {"rapid", &d.rapid}, {"linear", &d.linear}, {"rapid_feed_word", &d.rapid_feed_word},
+      {"inverse_time_on", &d.inverse_time_on}, {"units_per_minute_on", &d.units_per_minute_on},
+      {"tool_change", &d.tool_change}, {"tool_length_on", &d.tool_length_on}, {"tool_length_off", &d.tool_length_off},
+      {"tcp_on", &d.tcp_on}, {"tcp_off", &d.tcp_off}, {"spindle_cw", &d.spindle_cw}, {"spindle_ccw", &d.spindle_ccw},
+      {"spindle_off", &d.spindle_off}, {"coolant_flood", &d.coolant_flood}, {"coolant_mist", &d.coolant_mist},
+      {"coolant_off", &d.coolant_off}, {"dwell", &d.dwell}};
+  for (const auto& [key, target] : texts) {
+    if (auto v = r.text(key, "block text")) *target = *v;
+  }
+  if (const toml::table* dec = r.subtable("decimals")) {
+    Reader dr(*dec, r.name() + ".decimals", text, source, problems, lines);
+    const std::vector<std::string> letters = {"X", "Y", "Z", "A", "B", "C", "F"};
+    dr.reject_unknown(letters);
+    for (const auto& l : letters) {
+      if (auto v = dr.integer(l.c_str(), "decimals of the word")) {
+        if (*v < 0 || *v > 9) dr.reject(l.c_str(), "must be between 0 and 9 decimals");
+        else d.decimals[l[0]] = *v;
+      }
+    }
+  }
+  (void)table;
+}
+
+}  // namespace
+
+std::filesystem::path machine_file(const std::filesystem::path& dir, const std::string& name) {
+  return dir / (name + ".toml");
+}
+
+Machine parse_machine(std::string_view text, const std::string& source) {
+  toml::table root;
+  try {
+    root = toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    core::Diagnostic d;
+    d.file = source;
+    d.line = static_cast<int>(e.source().begin.line);
+    d.column = static_cast<int>(e.source().begin.column);
+    d.message = fmt::format("not valid TOML: {}", e.description());
+    throw core::InvalidInput({d});
+  }
+  Machine m;
+  m.source = source;
+  std::vector<core::Diagnostic> problems;
+  // Top-level keys: report unknown tables with plain names.
+  for (const auto& [key, node] : root) {
+    const std::string k(key.str());
+    if (k != "machine" && k != "axes" && k != "rotary" && k != "dialect") {
+      core::Diagnostic d;
+      d.file = source;
+      d.key = k;
+      d.line = static_cast<int>(node.source().begin.line);
+      d.message = "unknown table; allowed: machine, axes, rotary, dialect";
+      problems.push_back(std::move(d));
+    }
+  }
+  const auto table_of = [&](const char* key) -> const toml::table* {
+    const toml::node* n = root.get(key);
+    if (!n) {
+      core::Diagnostic d;
+      d.file = source;
+      d.key = key;
+      d.message = fmt::format("missing: required table [{}]", key);
+      problems.push_back(std::move(d));
+      return nullptr;
+    }
+    if (const toml::table* t = n->as_table()) return t;
+    core::Diagnostic d;
+    d.file = source;
+    d.key = key;
+    d.line = static_cast<int>(n->source().begin.line);
+    d.message = "must be a table";
+    problems.push_back(std::move(d));
+    return nullptr;
+  };
+
+  if (const toml::table* t = table_of("machine")) {
+    Reader r(*t, "machine", text, source, problems, m.key_lines);
+    r.reject_unknown({"name", "description", "interpolation", "tool_direction", "tool_length", "work_offset_mm",
+                      "work_offset_code", "safe_z_mm"});
+    r.require("name", "machine + controller name");
+    r.require("interpolation", "\"joint\" or \"tcp\"");
+    if (auto v = r.text("name", "machine + controller name")) m.name = *v;
+    if (auto v = r.text("description", "free text")) m.description = *v;
+    if (auto v = r.choice("interpolation", {"joint", "tcp"})) m.interpolation = *v == "tcp" ? Interpolation::Tcp : Interpolation::Joint;
+    if (auto v = r.choice("tool_length", {"controller", "post"})) m.tool_length = *v == "post" ? ToolLength::Post : ToolLength::Controller;
+    if (auto v = r.vector3("tool_direction", "spindle axis, tip toward holder")) {
+      if (v->norm() < 1e-9) r.reject("tool_direction", "must not be the zero vector");
+      else m.tool_direction = v->normalized();
+    }
+    if (auto v = r.vector3("work_offset_mm", "part origin at zero rotary angles [mm]")) m.work_offset_mm = *v;
+    if (auto v = r.text("work_offset_code", "G54 ...")) m.work_offset_code = *v;
+    if (auto v = r.number("safe_z_mm", "safe height [mm]")) m.safe_z_mm = *v;
+  }
+
+  if (const toml::table* t = table_of("axes")) {
+    Reader r(*t, "axes", text, source, problems, m.key_lines);
+    r.reject_unknown({"X", "Y", "Z"});
+    for (std::size_t i = 0; i < 3; ++i) {
+      const char name[2] = {"XYZ"[i], 0};
+      r.require(name, "linear axis table");
+      const toml::table* at = r.subtable(name);
+      if (!at) continue;
+      Reader ar(*at, std::string("axes.") + name, text, source, problems, m.key_lines);
+      ar.reject_unknown({"min_mm", "max_mm", "max_feed_mm_per_min"});
+      ar.require("min_mm", "lower limit [mm]");
+      ar.require("max_mm", "upper limit [mm]");
+      LinearAxis& axis = m.linear[i];
+      axis.letter = name[0];
+      const auto lo = ar.number("min_mm", "lower limit [mm]");
+      const auto hi = ar.number("max_mm", "upper limit [mm]");
+      if (lo) axis.min_mm = *lo;
+      if (hi) axis.max_mm = *hi;
+      if (lo && hi && *lo >= *hi) ar.reject("min_mm", fmt::format("must be less than max_mm = {}", core::format_number(*hi)));
+      if (auto v = ar.number("max_feed_mm_per_min", "fastest feed [mm/min]")) {
+        if (*v <= 0.0) ar.reject("max_feed_mm_per_min", "must be > 0");
+        else axis.max_feed_mm_per_min = *v;
+      }
+    }
+  }
+
+  if (const toml::node* n = root.get("rotary")) {
+    const toml::array* arr = n->as_array();
+    if (!arr || !arr->is_array_of_tables()) {
+      core::Diagnostic d;
+      d.file = source;
+      d.key = "rotary";
+      d.line = static_cast<int>(n->source().begin.line);
+      d.message = "must be an array of tables [[rotary]]";
+      problems.push_back(std::move(d));
+    } else if (arr->size() > 2) {
+      core::Diagnostic d;
+      d.file = source;
+      d.key = "rotary";
+      d.line = static_cast<int>(n->source().begin.line);
+      d.value = std::to_string(arr->size());
+      d.message = "at most 2 rotary axes are supported";
+      problems.push_back(std::move(d));
+    } else {
+      for (std::size_t i = 0; i < arr->size(); ++i) {
+        const toml::table& rt = *(*arr)[i].as_table();
+        std::string label = fmt::format("rotary[{}]", i);
+        if (const auto l = rt["letter"].value_exact<std::string>(); l && l->size() == 1) label = "rotary." + *l;
+        Reader r(rt, label, text, source, problems, m.key_lines);
+        r.reject_unknown({"letter", "on", "direction", "pivot_mm", "sign", "min_deg", "max_deg", "wraps", "max_feed_deg_per_min"});
+        for (const char* k : {"letter", "on", "direction", "pivot_mm", "min_deg", "max_deg"}) r.require(k, "rotary axis");
+        RotaryAxis a;
+        if (auto v = r.choice("letter", {"A", "B", "C"})) a.letter = (*v)[0];
+        if (auto v = r.choice("on", {"table", "head"})) {
+          a.on = *v == "head" ? Mount::Head : Mount::Table;
+          if (a.on == Mount::Head) r.reject("on", "head rotaries are not supported by the kinematics yet; allowed: \"table\"");
+        }
+        if (auto v = r.vector3("direction", "axis direction")) {
+          if (v->norm() < 1e-9) r.reject("direction", "a rotary axis direction must not be the zero vector");
+          else a.direction = v->normalized();
+        }
+        if (auto v = r.vector3("pivot_mm", "a point of the axis [mm]")) a.pivot_mm = *v;
+        if (auto v = r.integer("sign", "+1 or -1")) {
+          if (*v != 1 && *v != -1) r.reject("sign", "must be 1 or -1");
+          else a.sign = *v;
+        }
+        const auto lo = r.number("min_deg", "lower limit [deg]");
+        const auto hi = r.number("max_deg", "upper limit [deg]");
+        if (lo) a.min_rad = *lo * kDeg;
+        if (hi) a.max_rad = *hi * kDeg;
+        if (lo && hi && *lo >= *hi) r.reject("min_deg", fmt::format("must be less than max_deg = {}", core::format_number(*hi)));
+        if (auto v = r.boolean("wraps", "the controller works modulo 360 deg")) a.wraps = *v;
+        if (auto v = r.number("max_feed_deg_per_min", "fastest rotation [deg/min]")) {
+          if (*v <= 0.0) r.reject("max_feed_deg_per_min", "must be > 0");
+          else a.max_feed_rad_per_min = *v * kDeg;
+        }
+        m.rotary.push_back(a);
+      }
+      if (m.rotary.size() == 2 && m.rotary[0].direction.cross(m.rotary[1].direction).norm() < 1e-6) {
+        core::Diagnostic d;
+        d.file = source;
+        d.key = "rotary";
+        d.line = static_cast<int>(n->source().begin.line);
+        d.message = "the two rotary axes must not be parallel";
+        problems.push_back(std::move(d));
+      }
+    }
+  }
+
+  if (const toml::table* t = table_of("dialect")) {
+    Reader r(*t, "dialect", text, source, problems, m.key_lines);
+    read_dialect(r, m.dialect, text, source, problems, m.key_lines, *t);
+  }
+  if (!problems.empty()) throw core::InvalidInput(std::move(problems));
+  return m;
+}
+
+Machine read_machine(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw core::IoError(fmt::format("{}: cannot read the machine file (missing or unreadable)", path.string()));
+  std::ostringstream s;
+  s << in.rdbuf();
+  Machine m = parse_machine(s.str(), path.string());
+  return m;
+}
+
+}  // namespace helicam::post

@@ -1,6 +1,7 @@
 # Module preview: VTK XML files (.vtp, .vtm) ParaView opens and off-screen PNG pictures. VTK stays inside
 # (linked PRIVATE; no VTK type in include/helicam/preview/).
-find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML RenderingCore RenderingOpenGL2 IOImage FiltersCore)
+find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML RenderingCore RenderingOpenGL2 IOImage FiltersCore
+                                     RenderingAnnotation RenderingFreeType)
 find_package(X11 REQUIRED)
 
 helicam_module(preview
@@ -9,5 +10,6 @@ helicam_module(preview
   PUBLIC_DEPS helicam::mesh helicam::toolpath helicam::collision
   PRIVATE_DEPS ${VTK_LIBRARIES} X11::X11)
 # VTK's headers come through its imported targets, hence SYSTEM: the warnings stay ours.
-# Mandatory for rendering: registers the OpenGL2 implementations of the render window and mappers.
+# Mandatory for rendering: registers the OpenGL2 implementations of the render window and mappers, and
+# FreeType's text renderer for the legend.
 vtk_module_autoinit(TARGETS helicam_preview MODULES ${VTK_LIBRARIES})

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <mutex>
 #include <string>
+#include <vector>
 
 #include <vtkActor.h>
 #include <vtkCamera.h>
@@ -15,6 +16,7 @@
 #include <vtkDataArray.h>
 #include <vtkIntArray.h>
 #include <vtkLookupTable.h>
+#include <vtkMath.h>
 #include <vtkPNGWriter.h>
 #include <vtkPointData.h>
 #include <vtkPolyDataMapper.h>
@@ -22,6 +24,9 @@
 #include <vtkProperty.h>
 #include <vtkRenderWindow.h>
 #include <vtkRenderer.h>
+#include <vtkScalarBarActor.h>
+#include <vtkTextProperty.h>
+#include <vtkVariant.h>
 #include <vtkWindowToImageFilter.h>
 
 #include "helicam/core/atomic_file.hpp"
@@ -120,6 +125,44 @@ void grow(double bounds[6], const double b[6]) {
 
 namespace {
 
+/// Colours of the feed kinds: rapid red, feed blue, link green, plunge orange, retract violet.
+constexpr double kFeedColors[5][3] = {{0.85, 0.15, 0.15}, {0.15, 0.35, 0.85}, {0.15, 0.65, 0.25},
+                                      {0.95, 0.55, 0.10}, {0.60, 0.25, 0.75}};
+constexpr const char* kFeedNames[5] = {"rapid", "feed", "link", "plunge", "retract"};
+
+/// A lookup table over [range]: one colour per value, with its name in the legend, for an integral array
+/// of at most 32 values (fixed colours for feed_kind); a blue-to-red ramp otherwise.
+vtkSmartPointer<vtkLookupTable> color_table(const std::string& name, const double range[2], bool integral) {
+  auto lut = vtkSmartPointer<vtkLookupTable>::New();
+  lut->SetNanColor(0.35, 0.35, 0.35, 1.0);
+  lut->SetVectorModeToMagnitude();
+  const double lo = std::floor(range[0]), hi = std::ceil(range[1]);
+  if (integral && hi - lo < 32.0) {
+    const int n = static_cast<int>(hi - lo) + 1;
+    lut->IndexedLookupOn();
+    lut->SetNumberOfTableValues(n);
+    for (int k = 0; k < n; ++k) {
+      const int value = static_cast<int>(lo) + k;
+      double rgb[3];
+      if (name == "feed_kind" && value >= 0 && value < 5) {
+        std::copy(kFeedColors[value], kFeedColors[value] + 3, rgb);
+      } else {
+        const double t = n == 1 ? 0.0 : static_cast<double>(k) / (n - 1);
+        vtkMath::HSVToRGB(0.667 * (1.0 - t), 0.9, 0.9, rgb, rgb + 1, rgb + 2);
+      }
+      lut->SetTableValue(k, rgb[0], rgb[1], rgb[2], 1.0);
+      const std::string label = name == "feed_kind" && value >= 0 && value < 5 ? kFeedNames[value] : std::to_string(value);
+      lut->SetAnnotation(vtkVariant(value), label);
+    }
+    lut->SetTableRange(lo, hi > lo ? hi : lo + 1.0);
+    return lut;
+  }
+  lut->SetHueRange(0.667, 0.0);
+  lut->SetTableRange(range[0], range[1] > range[0] ? range[1] : range[0] + 1.0);
+  lut->Build();
+  return lut;
+}
+
 /// One X connection per process, opened on first use and kept open. Xvfb (as xvfb-run starts it) resets
 /// itself whenever its last client disconnects, and a window opened during that reset makes VTK abort; a
 /// connection that stays open for the life of the process means no reset can happen between two pictures.
@@ -189,6 +232,13 @@ RenderStats render_png(const std::filesystem::path& png, const JobPreview& job, 
     have_part = have_any = true;
   }
 
+  struct Shown {
+    vtkSmartPointer<vtkPolyData> path;
+    bool on_points = false;
+  };
+  std::vector<Shown> shown;
+  double range[2] = {0.0, -1.0};
+  bool integral = true;
   for (std::size_t i = 0; i < job.operations.size(); ++i) {
     if (options.operation >= 0 && static_cast<std::size_t>(options.operation) != i) continue;
     const OperationPreview& op = job.operations[i];
@@ -215,31 +265,17 @@ RenderStats render_png(const std::filesystem::path& png, const JobPreview& job, 
       if (!have_any) std::copy(b, b + 6, all_bounds); else grow(all_bounds, b);
       have_any = true;
     }
-    double range[2];
-    scalars->GetRange(range, scalars->GetNumberOfComponents() > 1 ? -1 : 0);
-    if (!(range[1] > range[0])) {
-      range[0] -= 0.5;
-      range[1] += 0.5;
+    if (scalars->GetNumberOfTuples() > 0) {
+      double r[2];
+      scalars->GetRange(r, scalars->GetNumberOfComponents() > 1 ? -1 : 0);
+      if (std::isfinite(r[0]) && std::isfinite(r[1]) && r[0] <= r[1]) {
+        range[0] = range[0] <= range[1] ? std::min(range[0], r[0]) : r[0];
+        range[1] = range[0] <= range[1] ? std::max(range[1], r[1]) : r[1];
+      }
     }
-    auto lut = vtkSmartPointer<vtkLookupTable>::New();
-    lut->SetHueRange(0.667, 0.0);
-    lut->SetNanColor(0.3, 0.3, 0.3, 1.0);
-    lut->SetVectorModeToMagnitude();
-    lut->SetTableRange(range);
-    lut->Build();
-    auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
-    mapper->SetInputData(path);
-    mapper->SetLookupTable(lut);
-    mapper->ScalarVisibilityOn();
-    if (on_points) mapper->SetScalarModeToUsePointFieldData(); else mapper->SetScalarModeToUseCellFieldData();
-    mapper->SelectColorArray(options.color_by.c_str());
-    mapper->SetScalarRange(range);
-    mapper->UseLookupTableScalarRangeOff();
-    auto actor = vtkSmartPointer<vtkActor>::New();
-    actor->SetMapper(mapper);
-    actor->GetProperty()->SetLineWidth(static_cast<float>(options.line_width_px));
-    actor->GetProperty()->LightingOff();
-    renderer->AddActor(actor);
+    integral = integral && scalars->GetDataType() != VTK_FLOAT && scalars->GetDataType() != VTK_DOUBLE &&
+               scalars->GetNumberOfComponents() == 1;
+    shown.push_back({path, on_points});
 
     if (options.show_tools && op.tool && !op.tool_poses.empty()) {
       const vtkSmartPointer<vtkPolyData> tool = detail::tool_polydata(*op.tool, op.toolpath, op.tool_poses, options.sampling);
@@ -248,6 +284,41 @@ RenderStats render_png(const std::filesystem::path& png, const JobPreview& job, 
       tool->GetBounds(b);
       if (!have_any) std::copy(b, b + 6, all_bounds); else grow(all_bounds, b);
       have_any = true;
+    }
+  }
+
+  if (!shown.empty()) {
+    if (!(range[0] <= range[1])) range[0] = range[1] = 0.0;
+    const vtkSmartPointer<vtkLookupTable> lut = color_table(options.color_by, range, integral);
+    for (const Shown& s : shown) {
+      auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+      mapper->SetInputData(s.path);
+      mapper->SetLookupTable(lut);
+      mapper->ScalarVisibilityOn();
+      if (s.on_points) mapper->SetScalarModeToUsePointFieldData(); else mapper->SetScalarModeToUseCellFieldData();
+      mapper->SelectColorArray(options.color_by.c_str());
+      mapper->UseLookupTableScalarRangeOn();
+      auto actor = vtkSmartPointer<vtkActor>::New();
+      actor->SetMapper(mapper);
+      actor->GetProperty()->SetLineWidth(static_cast<float>(options.line_width_px));
+      actor->GetProperty()->LightingOff();
+      renderer->AddActor(actor);
+    }
+    if (options.show_legend) {
+      auto bar = vtkSmartPointer<vtkScalarBarActor>::New();
+      bar->SetLookupTable(lut);
+      bar->SetTitle(options.color_by.c_str());
+      bar->SetNumberOfLabels(5);
+      bar->SetMaximumNumberOfColors(256);
+      bar->SetPosition(0.86, 0.08);
+      bar->SetWidth(0.12);
+      bar->SetHeight(0.84);
+      for (vtkTextProperty* t : {bar->GetTitleTextProperty(), bar->GetLabelTextProperty(), bar->GetAnnotationTextProperty()}) {
+        t->SetColor(0.1, 0.1, 0.1);
+        t->ShadowOff();
+        t->ItalicOff();
+      }
+      renderer->AddViewProp(bar);
     }
   }
 

@@ -2,6 +2,10 @@
 /// \file A PNG picture of a job's parts, toolpaths and tools rendered off screen with VTK (OpenGL on an X
 /// display: under Xvfb when there is no screen). The camera looks at the parts from above at an angle and
 /// fits them; the toolpath is coloured by a chosen point or cell array of toolpath_preview.hpp.
+///
+/// The first render opens one connection to $DISPLAY and keeps it for the life of the process (Xvfb resets
+/// whenever its last client leaves, and VTK aborts on a window opened during that reset). Renders are
+/// serialized: calls from several threads wait for each other.
 
 #include <filesystem>
 #include <string>
@@ -15,12 +19,13 @@ namespace helicam::preview {
 struct RenderOptions {
   int width_px = 1024;   ///< image width [px], in [16, 8192]
   int height_px = 768;   ///< image height [px], in [16, 8192]
-  /// Toolpath array to colour by (point or cell data of toolpath_preview.hpp: "feed_kind", "pass",
+  /// Toolpath array to colour by, cell data first, then point data (toolpath_preview.hpp: "feed_kind", "pass",
   /// "move_kind", "flank", "contact_r_mm", "contact_phi_rad", "gouge", "collision", "clearance_mm", ...).
   std::string color_by = "feed_kind";
   int operation = -1;    ///< index in JobPreview::operations to show; -1: all of them
   bool show_rapids = true;  ///< draw rapid moves too
   bool show_tools = true;   ///< draw the tools at their poses
+  bool show_legend = true;  ///< draw a colour legend of color_by (one swatch per value for integral arrays)
   double elevation_rad = 0.6;  ///< view direction above the xy plane [rad], in (0, pi/2]
   double azimuth_rad = -0.9;   ///< view direction around +z, from +x [rad]
   double line_width_px = 2.0;  ///< toolpath line width [px], > 0

@@ -10,7 +10,7 @@
 ///   "feed_kind"       (Int32) toolpath::FeedKind of the pose: 0 rapid, 1 feed, 2 link, 3 plunge, 4 retract
 ///                     (for a screw sample: that of the screw's end pose)
 ///   "move_kind"       (Int32) the motion arriving at the point: 0 none (first pose), 1 linear, 2 screw
-///   "pass"            (Int32) pass id, -1 for links and rapids
+///   "pass"            (Int32) pass id, -1 for links and rapids (a screw sample: that of the screw's end pose)
 ///   "contact_r_mm"    (Float64) contact parameter r
 ///   "contact_phi_rad" (Float64) contact parameter phi
 ///   "flank"           (Int32) contact flank, -1 when not touching

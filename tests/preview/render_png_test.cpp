@@ -147,3 +147,29 @@ TEST(RenderPng, UnknownColourArrayIsInvalidInput) {
 
 }  // namespace
 }  // namespace helicam::preview
+
+namespace helicam::preview {
+namespace {
+
+// The cost of a full-resolution picture (the D2 cam at the default 1 um tessellation, 1024 x 768); disabled
+// by default, run with --gtest_also_run_disabled_tests. Records render_seconds and the triangle count.
+TEST(RenderPng, DISABLED_TimeOfTheD2CamAtItsDefaultTessellation) {
+  const mesh::TessellationResult cam = mesh::tessellate(surface::wave_generator_faces(test::d2()));
+  JobPreview job;
+  job.parts.push_back({"cam", cam.mesh, {}});
+  OperationPreview op;
+  op.name = "finish";
+  op.toolpath = testing::small_toolpath();
+  op.tool = toolpath::Tool{};
+  op.tool_poses = {4};
+  job.operations.push_back(std::move(op));
+  const std::filesystem::path dir = testing::scratch_dir("png_full");
+  const RenderStats stats = render_png(dir / "full.png", job);
+  RecordProperty("triangles", std::to_string(cam.mesh.triangles.size()));
+  RecordProperty("render_seconds", std::to_string(stats.seconds));
+  EXPECT_GT(stats.seconds, 0.0);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace helicam::preview

@@ -10,22 +10,11 @@
 
 namespace helicam::cli {
 
-CLI::App* add_run_command(CLI::App& app, RunOptions& options) {
-  CLI::App* cmd = app.add_subcommand(
-      "run", "Plan, check and write every operation of a job: DIR/<op>.toolpath.csv, <op>.gouge.json, report.json");
-  cmd->add_option("job", options.job_file, "Job file (TOML) with [design], [[tool]] and [[operation]]")->required();
-  cmd->add_option("--out", options.out_dir, "Output directory, created when missing")->required();
-  return cmd;
-}
+namespace {
 
-int run_run(const RunOptions& options) {
-  const job::Job job = job::read_job_file(options.job_file);
-  if (job.operations.empty()) {
-    throw core::InvalidInput({{job.source, "operation", 0, 0, "",
-                               "the job has no [[operation]]: nothing to run (helicam design and helicam cad need none)"}});
-  }
-  const job::RunResult result = job::run_job(job, options.out_dir);
-  std::string out = fmt::format("operations of {} in {}\n", job.source, options.out_dir);
+/// The operations' table, with the simulated figures when `verified`.
+std::string summary_table(const job::Job& job, const std::string& out_dir, const job::RunResult& result) {
+  std::string out = fmt::format("operations of {} in {}\n", job.source, out_dir);
   out += fmt::format("  {:<16} {:<15} {:>6} {:>8} {:>10} {:>8} {:>9} {:>10} {:>10} {:>10}  {}\n", "operation", "part",
                      "passes", "poses", "cut [m]", "time", "band min", "residual", "gouge", "clearance", "result");
   for (const job::OperationSummary& s : result.operations) {
@@ -36,11 +25,57 @@ int run_run(const RunOptions& options) {
                        100.0 * s.min_band_fraction, s.max_root_residual_mm, 1000.0 * std::max(0.0, s.worst_gouge_mm),
                        clearance, s.ok ? "ok" : "FAILED: " + s.error);
   }
+  bool any = false;
+  for (const job::OperationSummary& s : result.operations) any = any || s.verified;
+  if (any) {
+    out += fmt::format("  simulated cut:\n  {:<16} {:>10} {:>12} {:>12} {:>14} {:>12} {:>8}\n", "operation", "gouge",
+                       "max scallop", "mean scallop", "root residual", "uncut band", "time");
+    for (const job::OperationSummary& s : result.operations) {
+      if (!s.verified) continue;
+      out += fmt::format("  {:<16} {:>7.3f} um {:>9.3f} um {:>9.3f} um {:>8.4f} mm{} {:>8.3f} mm2 {:>6.1f} s\n", s.name,
+                         1e3 * s.sim_max_gouge_mm, 1e3 * s.sim_max_scallop_mm, 1e3 * s.sim_mean_scallop_mm,
+                         s.sim_root_residual_mm, s.sim_root_residual_capped ? "+" : " ", s.sim_uncut_band_area_mm2,
+                         s.sim_seconds);
+    }
+  }
+  return out;
+}
+
+int run_job_command(const std::string& job_file, const std::string& out_dir, const job::RunOptions& options) {
+  const job::Job job = job::read_job_file(job_file);
+  if (job.operations.empty()) {
+    throw core::InvalidInput({{job.source, "operation", 0, 0, "",
+                               "the job has no [[operation]]: nothing to run (helicam design and helicam cad need none)"}});
+  }
+  const job::RunResult result = job::run_job(job, out_dir, options);
+  const std::string out = summary_table(job, out_dir, result);
   std::fwrite(out.data(), 1, out.size(), stdout);
   for (const job::OperationSummary& s : result.operations) {
     for (const std::string& f : s.findings) spdlog::warn("{}: {}", s.name, f);
   }
   return result.ok() ? 0 : 4;
 }
+
+}  // namespace
+
+CLI::App* add_verify_command(CLI::App& app, RunOptions& options) {
+  CLI::App* cmd = app.add_subcommand(
+      "verify", "Plan, check and simulate the material removal of every operation; DIR/<op>.deviation.json");
+  cmd->add_option("job", options.job_file, "Job file (TOML) with [design], [[tool]] and [[operation]]")->required();
+  cmd->add_option("--out", options.out_dir, "Output directory, created when missing")->required();
+  return cmd;
+}
+
+int run_verify(const RunOptions& options) { return run_job_command(options.job_file, options.out_dir, {true}); }
+
+CLI::App* add_run_command(CLI::App& app, RunOptions& options) {
+  CLI::App* cmd = app.add_subcommand(
+      "run", "Plan, check and write every operation of a job: DIR/<op>.toolpath.csv, <op>.gouge.json, report.json");
+  cmd->add_option("job", options.job_file, "Job file (TOML) with [design], [[tool]] and [[operation]]")->required();
+  cmd->add_option("--out", options.out_dir, "Output directory, created when missing")->required();
+  return cmd;
+}
+
+int run_run(const RunOptions& options) { return run_job_command(options.job_file, options.out_dir, {}); }
 
 }  // namespace helicam::cli

@@ -38,7 +38,12 @@ struct RunOptions {
 /// Registers `helicam run`.
 CLI::App* add_run_command(CLI::App& app, RunOptions& options);
 /// Runs it: files in the output directory, a table on stdout, findings as warnings on stderr; exit 4 when an
-/// operation fails its gouge/collision check.
+/// operation fails its gouge/collision check (or its simulated cut, when simulated).
 int run_run(const RunOptions& options);
+
+/// Registers `helicam verify` (the same options as run).
+CLI::App* add_verify_command(CLI::App& app, RunOptions& options);
+/// Runs every operation with the material-removal simulation; exit 4 when a gouge or scallop limit is exceeded.
+int run_verify(const RunOptions& options);
 
 }  // namespace helicam::cli

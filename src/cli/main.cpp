@@ -32,6 +32,8 @@ int main(int argc, char** argv) {
   CLI::App* cad_cmd = helicam::cli::add_cad_command(app, cad);
   helicam::cli::RunOptions run;
   CLI::App* run_cmd = helicam::cli::add_run_command(app, run);
+  helicam::cli::RunOptions verify;
+  CLI::App* verify_cmd = helicam::cli::add_verify_command(app, verify);
 
   try {
     app.parse(argc, argv);
@@ -50,6 +52,7 @@ int main(int argc, char** argv) {
     if (design_cmd->parsed()) return helicam::cli::run_design(design);
     if (cad_cmd->parsed()) return helicam::cli::run_cad(cad);
     if (run_cmd->parsed()) return helicam::cli::run_run(run);
+    if (verify_cmd->parsed()) return helicam::cli::run_verify(verify);
   } catch (const helicam::core::InvalidInput& e) {
     for (const auto& d : e.diagnostics()) spdlog::error("{}", helicam::core::format(d));
     return kExitInvalidInput;

@@ -144,7 +144,8 @@ std::vector<Operation> read_operations(const toml::array* tables, const Job& job
     t.reject_unknown({"name", "part", "tool", "strategy", "ordering", "flanks", "scallop_mm", "chord_tolerance_mm",
                       "pencil_passes", "r_min_mm", "r_max_mm", "axis", "lead_deg", "tilt_deg", "max_axis_step_deg",
                       "rapids", "clearance_mm", "retract_mm", "lead_radius_mm", "feed_mm_per_min",
-                      "rapid_mm_per_min", "on_gouge", "gouge_tolerance_mm", "body_clearance_mm"});
+                      "rapid_mm_per_min", "on_gouge", "gouge_tolerance_mm", "body_clearance_mm", "verify",
+                      "verify_cell_mm", "verify_allowance_mm"});
     t.require("name", "names the operation's output files");
     t.require("part", "\"wave_generator\", \"end_face_gear\", \"tooth_front_end\" or \"tooth_rear_end\"");
     t.require("tool", "the name of a [[tool]]");
@@ -222,6 +223,16 @@ std::vector<Operation> read_operations(const toml::array* tables, const Job& job
     }
     op.check.gouge_tolerance_mm = t.number("gouge_tolerance_mm", "mm").value_or(op.check.gouge_tolerance_mm);
     op.check.clearance_mm = t.number("body_clearance_mm", "mm").value_or(op.check.clearance_mm);
+    op.verify = t.boolean("verify", "simulate the material removal in helicam run").value_or(op.verify);
+    op.simulation.cell_mm = t.number("verify_cell_mm", "mm").value_or(op.simulation.cell_mm);
+    op.simulation.stock_allowance_mm = t.number("verify_allowance_mm", "mm").value_or(op.simulation.stock_allowance_mm);
+    if (table->get("verify_cell_mm") && !(std::isfinite(op.simulation.cell_mm) && op.simulation.cell_mm >= 0.001)) {
+      t.reject("verify_cell_mm", "must be a grid spacing >= 0.001 mm");
+    }
+    if (table->get("verify_allowance_mm") &&
+        !(std::isfinite(op.simulation.stock_allowance_mm) && op.simulation.stock_allowance_mm > 0.0)) {
+      t.reject("verify_allowance_mm", "must be a stock allowance > 0 mm");
+    }
     std::vector<Diagnostic> check_problems = collision::validate(op.check);
     for (auto& d : check_problems) {
       if (d.key == "clearance_mm") d.key = "body_clearance_mm";
@@ -246,11 +257,7 @@ std::vector<Operation> read_operations(const toml::array* tables, const Job& job
       int unreachable = 0;
       std::string first;
       for (std::size_t k = 0; k < reach.flanks.size(); ++k) {
-        const drive::FlankKind kind = part.flanks[k].kind;
-        const bool selected = plan.flanks == toolpath::FlankSelection::All ||
-                              (plan.flanks == toolpath::FlankSelection::Working && kind == drive::FlankKind::Working) ||
-                              (plan.flanks == toolpath::FlankSelection::Return && kind == drive::FlankKind::Return);
-        if (!selected || reach.flanks[k].reachable_anywhere) continue;
+        if (!toolpath::selected(part, static_cast<int>(k), plan.flanks) || reach.flanks[k].reachable_anywhere) continue;
         ++unreachable;
         for (const Diagnostic& d : reach.problems) {
           if (first.empty() && d.message.find("flank " + std::to_string(k) + ":") != std::string::npos) first = d.message;

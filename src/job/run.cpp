@@ -1,6 +1,7 @@
 #include "helicam/job/run.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <map>
 #include <memory>
@@ -17,6 +18,9 @@
 #include "helicam/job/report_json.hpp"
 #include "helicam/job/toolpath_csv.hpp"
 #include "helicam/mesh/tessellate.hpp"
+#include "helicam/verify/band.hpp"
+#include "helicam/verify/positions.hpp"
+#include "helicam/verify/simulation.hpp"
 #include "staging.hpp"
 
 namespace helicam::job {
@@ -104,6 +108,13 @@ json summary_json(const OperationSummary& s) {
           {"poses_dropped", s.poses_dropped},
           {"poses_lifted", s.poses_lifted},
           {"findings", s.findings},
+          {"verified", s.verified},
+          {"simulated_max_gouge_mm", s.sim_max_gouge_mm},
+          {"simulated_max_scallop_mm", s.sim_max_scallop_mm},
+          {"simulated_mean_scallop_mm", s.sim_mean_scallop_mm},
+          {"simulated_root_residual_mm", s.sim_root_residual_mm},
+          {"simulated_root_residual_capped", s.sim_root_residual_capped},
+          {"simulated_uncut_band_area_mm2", s.sim_uncut_band_area_mm2},
           {"files", files}};
 }
 
@@ -126,7 +137,62 @@ class Checkers {
   std::map<surface::PartKind, std::unique_ptr<collision::GougeChecker>> checkers_;
 };
 
-OperationSummary run_operation(const Job& job, const Operation& op, Checkers& checkers, Staging& staging) {
+/// Simulation error allowed on top of the scallop target: the motion sampling (0.1 um) and the grid.
+double simulation_error_mm(const verify::SimulationOptions& o, double R) {
+  return 1e-4 + o.cell_mm * o.cell_mm / (8.0 * R);
+}
+
+/// Simulates the operation's cut, adds its figures to the summary, writes the deviation report.
+void simulate(const Operation& op, const toolpath::Tool& tool, const surface::PartFaces& part,
+              const toolpath::Toolpath& path, OperationSummary& s, Staging& staging) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const double R = tool.radius_mm;
+  verify::HeightField stock = verify::make_stock(part, op.simulation);
+  verify::cut(stock, tool, verify::positions_along(path, verify::motion_step_mm(R, 1e-4)), op.simulation);
+  const double r0 = op.plan.r_min_mm.value_or(part.r_inner_mm);
+  const double r1 = op.plan.r_max_mm.value_or(part.r_outer_mm);
+  const std::vector<bool> band =
+      verify::reachable_band(stock, part, R, toolpath::selected_flanks(part, op.plan.flanks), r0, r1);
+  const verify::DeviationReport d = verify::deviation(stock, op.simulation, band);
+  s.verified = true;
+  s.sim_max_gouge_mm = d.max_gouge_mm;
+  s.sim_max_scallop_mm = d.max_scallop_mm;
+  s.sim_mean_scallop_mm = d.mean_scallop_mm;
+  s.sim_root_residual_mm = d.max_outside_band_mm;
+  s.sim_root_residual_capped = d.outside_band_capped;
+  s.sim_uncut_band_area_mm2 = d.uncut_band_area_mm2;
+  s.sim_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double scallop_limit = op.plan.scallop_mm + simulation_error_mm(op.simulation, R);
+  if (s.ok && d.max_gouge_mm > op.check.gouge_tolerance_mm) {
+    s.ok = false;
+    s.error = fmt::format("simulated gouge {:.3f} um exceeds the gouge tolerance {:.3f} um", 1e3 * d.max_gouge_mm,
+                          1e3 * op.check.gouge_tolerance_mm);
+  } else if (s.ok && d.max_scallop_mm > scallop_limit) {
+    s.ok = false;
+    s.error = fmt::format("simulated scallop {:.3f} um exceeds the target {:.3f} um plus the simulation error",
+                          1e3 * d.max_scallop_mm, 1e3 * op.plan.scallop_mm);
+  }
+  const json report = {{"cell_mm", op.simulation.cell_mm},
+                       {"stock_allowance_mm", op.simulation.stock_allowance_mm},
+                       {"cells", d.cells},
+                       {"band_cells", d.band_cells},
+                       {"max_gouge_mm", d.max_gouge_mm},
+                       {"worst_gouge_xy_mm", {d.worst_gouge_xy.x(), d.worst_gouge_xy.y()}},
+                       {"max_scallop_mm", d.max_scallop_mm},
+                       {"mean_scallop_mm", d.mean_scallop_mm},
+                       {"scallop_limit_mm", scallop_limit},
+                       {"root_residual_mm", d.max_outside_band_mm},
+                       {"root_residual_capped_by_allowance", d.outside_band_capped},
+                       {"uncut_band_cells", d.uncut_band_cells},
+                       {"uncut_band_area_mm2", d.uncut_band_area_mm2},
+                       {"seconds", s.sim_seconds}};
+  const fs::path file = staging.file(op.name + ".deviation.json");
+  core::write_file_atomically(file, report.dump(1) + "\n");
+  s.files.push_back(file.filename());
+}
+
+OperationSummary run_operation(const Job& job, const Operation& op, Checkers& checkers, Staging& staging,
+                               bool verify_it) {
   OperationSummary s;
   s.name = op.name;
   s.part = cad::part_name(op.part);
@@ -183,6 +249,7 @@ OperationSummary run_operation(const Job& job, const Operation& op, Checkers& ch
   const fs::path gouge_file = staging.file(op.name + ".gouge.json");
   core::write_file_atomically(gouge_file, gouge.dump(1) + "\n");
   s.files.push_back(gouge_file.filename());
+  if (verify_it) simulate(op, tool, checker.part(), path, s, staging);
   if (s.ok) {
     const fs::path path_file = staging.file(op.name + ".toolpath.csv");
     core::write_file_atomically(path_file, toolpath_csv(path));
@@ -197,13 +264,13 @@ bool RunResult::ok() const {
   return std::all_of(operations.begin(), operations.end(), [](const OperationSummary& s) { return s.ok; });
 }
 
-RunResult run_job(const Job& job, const fs::path& out_dir) {
+RunResult run_job(const Job& job, const fs::path& out_dir, const RunOptions& options) {
   Staging staging(out_dir);
   Checkers checkers(job);
   RunResult result;
   json ops = json::array();
   for (const Operation& op : job.operations) {
-    result.operations.push_back(run_operation(job, op, checkers, staging));
+    result.operations.push_back(run_operation(job, op, checkers, staging, options.verify_all || op.verify));
     ops.push_back(summary_json(result.operations.back()));
   }
   result.report = {{"job", job.source},

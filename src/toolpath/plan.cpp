@@ -15,16 +15,6 @@ const auto num = core::format_number;
 
 using surface::PartFaces;
 
-bool selected(const PartFaces& part, int k, FlankSelection s) {
-  const drive::FlankKind kind = part.flanks[k].kind;
-  switch (s) {
-    case FlankSelection::All: return true;
-    case FlankSelection::Working: return kind == drive::FlankKind::Working;
-    case FlankSelection::Return: return kind == drive::FlankKind::Return;
-  }
-  return false;
-}
-
 double angle_between(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return std::atan2(a.cross(b).norm(), a.dot(b));
 }
@@ -136,6 +126,24 @@ std::vector<core::Diagnostic> validate(const PlanOptions& o, const Tool& tool, c
       !(l.cylinder_radius_mm > part.r_outer_mm + R)) {
     out.push_back(problem("linking.cylinder_radius_mm", l.cylinder_radius_mm,
                           "must be 0 (automatic) or > r_outer + R = " + num(part.r_outer_mm + R)));
+  }
+  return out;
+}
+
+bool selected(const PartFaces& part, int k, FlankSelection s) {
+  const drive::FlankKind kind = part.flanks[static_cast<std::size_t>(k)].kind;
+  switch (s) {
+    case FlankSelection::All: return true;
+    case FlankSelection::Working: return kind == drive::FlankKind::Working;
+    case FlankSelection::Return: return kind == drive::FlankKind::Return;
+  }
+  return false;
+}
+
+std::vector<int> selected_flanks(const PartFaces& part, FlankSelection selection) {
+  std::vector<int> out;
+  for (int k = 0; k < static_cast<int>(part.flanks.size()); ++k) {
+    if (selected(part, k, selection)) out.push_back(k);
   }
   return out;
 }

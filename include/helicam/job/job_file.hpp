@@ -13,6 +13,7 @@
 #include "helicam/surface/part_faces.hpp"
 #include "helicam/toolpath/plan.hpp"
 #include "helicam/toolpath/tool.hpp"
+#include "helicam/verify/simulation.hpp"
 
 namespace helicam::job {
 
@@ -41,6 +42,8 @@ struct Operation {
   double rapid_mm_per_min = 10000.0;      ///< rapid traverse for the time estimate [mm/min], > 0
   collision::CheckOptions check;          ///< gouge tolerance and tool-body clearance
   collision::ResponseOptions response;    ///< what to do when the check finds gouges or collisions
+  bool verify = false;                    ///< simulate the material removal as a step of `helicam run`
+  verify::SimulationOptions simulation;   ///< grid and stock of that simulation (and of `helicam verify`)
 };
 
 /// A job after reading and validation.

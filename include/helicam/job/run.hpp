@@ -35,6 +35,14 @@ struct OperationSummary {
   std::size_t poses_dropped = 0;       ///< by a trim response
   std::size_t poses_lifted = 0;        ///< by a retract response
   std::vector<std::string> findings;   ///< planner findings (axis goal missed, band limits), as text
+  bool verified = false;               ///< the material removal was simulated
+  double sim_max_gouge_mm = 0.0;       ///< simulated: deepest cut below the design [mm]
+  double sim_max_scallop_mm = 0.0;     ///< simulated: most material left in the reachable band [mm]
+  double sim_mean_scallop_mm = 0.0;    ///< simulated: mean material left in the band [mm]
+  double sim_root_residual_mm = 0.0;   ///< simulated: most material left outside the band, capped by the allowance [mm]
+  bool sim_root_residual_capped = false;  ///< the root residual reaches the stock allowance (it is at least that)
+  double sim_uncut_band_area_mm2 = 0.0;   ///< band area never touched [mm^2]
+  double sim_seconds = 0.0;            ///< simulation time [s]
   std::vector<std::filesystem::path> files;  ///< written for this operation
 };
 
@@ -44,9 +52,15 @@ struct RunResult {
   bool ok() const;                     ///< every operation ok
 };
 
+struct RunOptions {
+  bool verify_all = false;  ///< simulate every operation (helicam verify), not only those with verify = true
+};
+
 /// Runs the job's operations and writes DIR/<operation>.toolpath.csv, DIR/<operation>.gouge.json and
 /// DIR/report.json. Throws core::InvalidInput for an output directory that cannot be written; failed
 /// operations are results (ok = false, their gouge report still written), not exceptions.
-RunResult run_job(const Job& job, const std::filesystem::path& out_dir);
+/// With simulation, also DIR/<operation>.deviation.json; an operation whose simulated gouge exceeds its gouge
+/// tolerance, or whose scallop exceeds its target by more than the simulation's own error, is not ok.
+RunResult run_job(const Job& job, const std::filesystem::path& out_dir, const RunOptions& options = {});
 
 }  // namespace helicam::job

@@ -55,6 +55,10 @@ struct PlanResult {
   bool ok = false;                         ///< a path was planned
 };
 
+/// Whether flank k of the part belongs to a selection, and the indices of all that do.
+bool selected(const surface::PartFaces& part, int k, FlankSelection selection);
+std::vector<int> selected_flanks(const surface::PartFaces& part, FlankSelection selection);
+
 /// Finishing toolpath for the selected flanks of a part: validates the tool and options (problems name the
 /// key; tool keys are prefixed "tool."), computes reachability, builds the passes, sets the tool axes, links.
 PlanResult plan_finishing(const surface::PartFaces& part, const Tool& tool, const PlanOptions& options = {});

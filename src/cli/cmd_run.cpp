@@ -15,15 +15,17 @@ namespace {
 /// The operations' table, with the simulated figures when `verified`.
 std::string summary_table(const job::Job& job, const std::string& out_dir, const job::RunResult& result) {
   std::string out = fmt::format("operations of {} in {}\n", job.source, out_dir);
-  out += fmt::format("  {:<16} {:<15} {:>6} {:>8} {:>10} {:>8} {:>9} {:>10} {:>10} {:>10}  {}\n", "operation", "part",
-                     "passes", "poses", "cut [m]", "time", "band min", "residual", "gouge", "clearance", "result");
+  out += fmt::format("  {:<16} {:<15} {:>6} {:>8} {:>10} {:>8} {:>9} {:>10} {:>10} {:>10} {:>20} {:>7}  {}\n",
+                     "operation", "part", "passes", "poses", "cut [m]", "time", "band min", "residual", "gouge",
+                     "clearance", "machine", "blocks", "result");
   for (const job::OperationSummary& s : result.operations) {
     const std::string clearance =
         std::isfinite(s.min_body_clearance_mm) ? fmt::format("{:.3f} mm", s.min_body_clearance_mm) : "clear";
-    out += fmt::format("  {:<16} {:<15} {:>6} {:>8} {:>10.2f} {:>6.1f} m {:>8.0f}% {:>7.4f} mm {:>7.2f} um {:>10}  {}\n",
-                       s.name, s.part, s.passes, s.poses, s.cut_length_mm / 1000.0, s.machining_time_min,
-                       100.0 * s.min_band_fraction, s.max_root_residual_mm, 1000.0 * std::max(0.0, s.worst_gouge_mm),
-                       clearance, s.ok ? "ok" : "FAILED: " + s.error);
+    out += fmt::format(
+        "  {:<16} {:<15} {:>6} {:>8} {:>10.2f} {:>6.1f} m {:>8.0f}% {:>7.4f} mm {:>7.2f} um {:>10} {:>20} {:>7}  {}\n",
+        s.name, s.part, s.passes, s.poses, s.cut_length_mm / 1000.0, s.machining_time_min, 100.0 * s.min_band_fraction,
+        s.max_root_residual_mm, 1000.0 * std::max(0.0, s.worst_gouge_mm), clearance, s.machine, s.blocks,
+        s.ok ? "ok" : "FAILED: " + s.error);
   }
   bool any = false;
   for (const job::OperationSummary& s : result.operations) any = any || s.verified;
@@ -66,7 +68,9 @@ CLI::App* add_verify_command(CLI::App& app, RunOptions& options) {
   return cmd;
 }
 
-int run_verify(const RunOptions& options) { return run_job_command(options.job_file, options.out_dir, {true}); }
+int run_verify(const RunOptions& options) {
+  return run_job_command(options.job_file, options.out_dir, {true, HELICAM_VERSION});
+}
 
 CLI::App* add_run_command(CLI::App& app, RunOptions& options) {
   CLI::App* cmd = app.add_subcommand(
@@ -76,6 +80,8 @@ CLI::App* add_run_command(CLI::App& app, RunOptions& options) {
   return cmd;
 }
 
-int run_run(const RunOptions& options) { return run_job_command(options.job_file, options.out_dir, {}); }
+int run_run(const RunOptions& options) {
+  return run_job_command(options.job_file, options.out_dir, {false, HELICAM_VERSION});
+}
 
 }  // namespace helicam::cli

@@ -1,6 +1,7 @@
 #include "helicam/job/job_file.hpp"
 
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <stdexcept>
 
@@ -62,6 +63,19 @@ surface::PartBodyOptions read_parts(TableReader& t, cad::CarrierOptions& carrier
   t.reject_unknown(names);
   for (const Key& k : keys) *k.field = t.number(k.name, "a length in mm").value_or(*k.field);
   return o;
+}
+
+Diagnostic file_problem(const std::string& source, const std::string& key, const toml::node* node,
+                        std::string message) {
+  Diagnostic d;
+  d.file = source;
+  d.key = key;
+  if (node) {
+    d.line = static_cast<int>(node->source().begin.line);
+    d.column = static_cast<int>(node->source().begin.column);
+  }
+  d.message = std::move(message);
+  return d;
 }
 
 /// [[tool]] tables.
@@ -145,7 +159,8 @@ std::vector<Operation> read_operations(const toml::array* tables, const Job& job
                       "pencil_passes", "r_min_mm", "r_max_mm", "axis", "lead_deg", "tilt_deg", "max_axis_step_deg",
                       "rapids", "clearance_mm", "retract_mm", "lead_radius_mm", "feed_mm_per_min",
                       "rapid_mm_per_min", "on_gouge", "gouge_tolerance_mm", "body_clearance_mm", "verify",
-                      "verify_cell_mm", "verify_allowance_mm"});
+                      "verify_cell_mm", "verify_allowance_mm", "machine", "post_tolerance_mm", "spindle_rpm",
+                      "tool_number"});
     t.require("name", "names the operation's output files");
     t.require("part", "\"wave_generator\", \"end_face_gear\", \"tooth_front_end\" or \"tooth_rear_end\"");
     t.require("tool", "the name of a [[tool]]");
@@ -223,6 +238,39 @@ std::vector<Operation> read_operations(const toml::array* tables, const Job& job
     }
     op.check.gouge_tolerance_mm = t.number("gouge_tolerance_mm", "mm").value_or(op.check.gouge_tolerance_mm);
     op.check.clearance_mm = t.number("body_clearance_mm", "mm").value_or(op.check.clearance_mm);
+    // The machine: a shipped name, or a .toml file relative to the job file.
+    const std::string machine_name =
+        t.text("machine", "a machine of postprocessors/ or a .toml file")
+            .value_or(op.axis == AxisChoice::Fixed ? "linuxcnc-xyzc" : "linuxcnc-xyzac-trt");
+    {
+      const bool is_file = machine_name.size() > 5 && machine_name.substr(machine_name.size() - 5) == ".toml";
+      const std::filesystem::path file = is_file ? std::filesystem::path(source).parent_path() / machine_name
+                                                 : post::machine_file(postprocessors_dir(), machine_name);
+      try {
+        op.machine = post::read_machine(file);
+      } catch (const core::InvalidInput& e) {
+        problems.insert(problems.end(), e.diagnostics().begin(), e.diagnostics().end());
+      } catch (const core::IoError& e) {
+        if (table->get("machine")) {
+          t.reject("machine", fmt::format("no machine file {} ({}); shipped machines are in {}", file.string(),
+                                          e.what(), postprocessors_dir().string()));
+        } else {
+          problems.push_back(file_problem(source, fmt::format("operation[{}]", i), nullptr,
+                                          fmt::format("the default machine file {} cannot be read: {}", file.string(),
+                                                      e.what())));
+        }
+      }
+    }
+    op.post_tolerance_mm = t.number("post_tolerance_mm", "mm").value_or(op.post_tolerance_mm);
+    if (table->get("post_tolerance_mm") && !(std::isfinite(op.post_tolerance_mm) && op.post_tolerance_mm > 0.0)) {
+      t.reject("post_tolerance_mm", "must be a length > 0 mm");
+    }
+    op.spindle_rpm = t.number("spindle_rpm", "1/min").value_or(op.spindle_rpm);
+    if (table->get("spindle_rpm") && !(std::isfinite(op.spindle_rpm) && op.spindle_rpm > 0.0)) {
+      t.reject("spindle_rpm", "must be a speed > 0 1/min");
+    }
+    op.tool_number = t.integer("tool_number", "the T/H number, >= 1").value_or(op.tool_number);
+    if (table->get("tool_number") && op.tool_number < 1) t.reject("tool_number", "must be an integer >= 1");
     op.verify = t.boolean("verify", "simulate the material removal in helicam run").value_or(op.verify);
     op.simulation.cell_mm = t.number("verify_cell_mm", "mm").value_or(op.simulation.cell_mm);
     op.simulation.stock_allowance_mm = t.number("verify_allowance_mm", "mm").value_or(op.simulation.stock_allowance_mm);
@@ -274,18 +322,6 @@ std::vector<Operation> read_operations(const toml::array* tables, const Job& job
   return ops;
 }
 
-Diagnostic file_problem(const std::string& source, const std::string& key, const toml::node* node,
-                        std::string message) {
-  Diagnostic d;
-  d.file = source;
-  d.key = key;
-  if (node) {
-    d.line = static_cast<int>(node->source().begin.line);
-    d.column = static_cast<int>(node->source().begin.column);
-  }
-  d.message = std::move(message);
-  return d;
-}
 
 }  // namespace
 
@@ -357,6 +393,11 @@ Job parse_job(std::string_view text, const std::string& source) {
   }
   if (!problems.empty() || !result.design) throw core::InvalidInput(std::move(problems));
   return job;
+}
+
+std::filesystem::path postprocessors_dir() {
+  if (const char* env = std::getenv("HELICAM_POSTPROCESSORS"); env && *env) return env;
+  return HELICAM_POSTPROCESSORS_DIR;
 }
 
 surface::PartFaces part_faces(const Job& job, surface::PartKind kind) {

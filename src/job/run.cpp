@@ -18,6 +18,9 @@
 #include "helicam/job/report_json.hpp"
 #include "helicam/job/toolpath_csv.hpp"
 #include "helicam/mesh/tessellate.hpp"
+#include "helicam/post/gcode.hpp"
+#include "helicam/post/moves.hpp"
+#include "helicam/post/program.hpp"
 #include "helicam/verify/band.hpp"
 #include "helicam/verify/positions.hpp"
 #include "helicam/verify/simulation.hpp"
@@ -108,6 +111,10 @@ json summary_json(const OperationSummary& s) {
           {"poses_dropped", s.poses_dropped},
           {"poses_lifted", s.poses_lifted},
           {"findings", s.findings},
+          {"machine", s.machine},
+          {"blocks", s.blocks},
+          {"gcode_bytes", s.gcode_bytes},
+          {"max_post_deviation_mm", s.max_post_deviation_mm},
           {"verified", s.verified},
           {"simulated_max_gouge_mm", s.sim_max_gouge_mm},
           {"simulated_max_scallop_mm", s.sim_max_scallop_mm},
@@ -144,14 +151,16 @@ double simulation_error_mm(const verify::SimulationOptions& o, double R) {
 
 /// Simulates the operation's cut, adds its figures to the summary, writes the deviation report.
 void simulate(const Operation& op, const toolpath::Tool& tool, const surface::PartFaces& part,
-              const toolpath::Toolpath& path, OperationSummary& s, Staging& staging) {
+              const post::MachineProgram& program, OperationSummary& s, Staging& staging) {
   const auto t0 = std::chrono::steady_clock::now();
   const double R = tool.radius_mm;
   verify::HeightField stock = verify::make_stock(part, op.simulation);
-  verify::cut(stock, tool, verify::positions_along(path, verify::motion_step_mm(R, 1e-4)), op.simulation);
+  // What the machine does: its joints interpolated block to block, through its forward kinematics.
+  verify::cut(stock, tool, verify::positions_along(program, op.machine, R, verify::motion_step_mm(R, 1e-4)),
+              op.simulation);
   const double r0 = op.plan.r_min_mm.value_or(part.r_inner_mm);
   const double r1 = op.plan.r_max_mm.value_or(part.r_outer_mm);
-  const std::vector<bool> band =
+  const std::vector<verify::CellRegion> band =
       verify::reachable_band(stock, part, R, toolpath::selected_flanks(part, op.plan.flanks), r0, r1);
   const verify::DeviationReport d = verify::deviation(stock, op.simulation, band);
   s.verified = true;
@@ -191,8 +200,40 @@ void simulate(const Operation& op, const toolpath::Tool& tool, const surface::Pa
   s.files.push_back(file.filename());
 }
 
+/// Posts the path for the operation's machine: the program, and the G-code file written to the staging folder.
+post::MachineProgram post_operation(const Job& job, const Operation& op, const toolpath::Toolpath& path,
+                                    const std::string& version, OperationSummary& s, Staging& staging) {
+  post::MoveSettings settings;
+  settings.feed_mm_per_min = op.feed_mm_per_min;
+  settings.link_feed_mm_per_min = op.feed_mm_per_min;
+  settings.plunge_feed_mm_per_min = 0.5 * op.feed_mm_per_min;
+  settings.spindle_rpm = op.spindle_rpm;
+  settings.tool_number = op.tool_number;
+  settings.tool_name = op.tool;
+  post::ProgramOptions options;
+  options.tip_tolerance_mm = op.post_tolerance_mm;
+  const post::MachineProgram program = post::make_program(post::to_moves(path, settings), op.machine, options);
+  post::ProgramHeader header;
+  header.program = op.name;
+  header.job = job.source;
+  header.part = s.part;
+  header.tool = fmt::format("{} (ball R {} mm)", op.tool, job.tool_of(op).radius_mm);
+  header.tolerances = fmt::format("scallop {} mm, chord {} mm, gouge {} mm, post tip {} mm", op.plan.scallop_mm,
+                                  op.plan.chord_tolerance_mm, op.check.gouge_tolerance_mm, op.post_tolerance_mm);
+  header.version = version;
+  const post::Gcode gcode = post::emit_gcode(program, op.machine, header);
+  s.machine = op.machine.name;
+  s.blocks = program.stats.motion_blocks;
+  s.gcode_bytes = gcode.text.size();
+  s.max_post_deviation_mm = program.stats.max_tip_deviation_mm;
+  const fs::path file = staging.file(op.name + "." + op.machine.dialect.extension);
+  core::write_file_atomically(file, gcode.text);
+  s.files.push_back(file.filename());
+  return program;
+}
+
 OperationSummary run_operation(const Job& job, const Operation& op, Checkers& checkers, Staging& staging,
-                               bool verify_it) {
+                               const RunOptions& options) {
   OperationSummary s;
   s.name = op.name;
   s.part = cad::part_name(op.part);
@@ -249,11 +290,25 @@ OperationSummary run_operation(const Job& job, const Operation& op, Checkers& ch
   const fs::path gouge_file = staging.file(op.name + ".gouge.json");
   core::write_file_atomically(gouge_file, gouge.dump(1) + "\n");
   s.files.push_back(gouge_file.filename());
-  if (verify_it) simulate(op, tool, checker.part(), path, s, staging);
-  if (s.ok) {
+  const bool clean = s.ok;
+  if (clean) {
     const fs::path path_file = staging.file(op.name + ".toolpath.csv");
     core::write_file_atomically(path_file, toolpath_csv(path));
     s.files.push_back(path_file.filename());
+    try {
+      const post::MachineProgram program = post_operation(job, op, path, options.version, s, staging);
+      if (options.verify_all || op.verify) simulate(op, tool, checker.part(), program, s, staging);
+    } catch (const core::InvalidInput& e) {
+      // A pose the machine cannot reach is this operation's failure, named in its report.
+      s.ok = false;
+      s.error = "post for " + op.machine.name + ": " + core::format(e.diagnostics().front());
+    }
+    if (!s.ok) {
+      // Never hand out a program that fails its checks: the reports stay, the G-code goes.
+      const fs::path program_file = op.name + "." + op.machine.dialect.extension;
+      fs::remove(staging.file(program_file.string()));
+      s.files.erase(std::remove(s.files.begin(), s.files.end(), program_file), s.files.end());
+    }
   }
   return s;
 }
@@ -270,7 +325,7 @@ RunResult run_job(const Job& job, const fs::path& out_dir, const RunOptions& opt
   RunResult result;
   json ops = json::array();
   for (const Operation& op : job.operations) {
-    result.operations.push_back(run_operation(job, op, checkers, staging, options.verify_all || op.verify));
+    result.operations.push_back(run_operation(job, op, checkers, staging, options));
     ops.push_back(summary_json(result.operations.back()));
   }
   result.report = {{"job", job.source},

@@ -8,7 +8,7 @@
 
 namespace helicam::verify {
 
-std::vector<bool> reachable_band(const HeightField& f, const surface::PartFaces& part, double R,
+std::vector<CellRegion> reachable_band(const HeightField& f, const surface::PartFaces& part, double R,
                                  const std::vector<int>& flanks, double r_min, double r_max) {
   constexpr int kRadii = 65;
   const std::vector<toolpath::EdgeFlanks> edges = toolpath::flank_edges(part);
@@ -24,7 +24,7 @@ std::vector<bool> reachable_band(const HeightField& f, const surface::PartFaces&
       end[static_cast<std::size_t>(k)].push_back(b.empty ? NAN : b.phi_end_rad);
     }
   }
-  std::vector<bool> band(f.z_mm.size(), false);
+  std::vector<CellRegion> band(f.z_mm.size(), CellRegion::Ignored);
   for (int iy = 0; iy < f.ny; ++iy) {
     for (int ix = 0; ix < f.nx; ++ix) {
       const std::size_t i = static_cast<std::size_t>(iy) * f.nx + ix;
@@ -40,12 +40,13 @@ std::vector<bool> reachable_band(const HeightField& f, const surface::PartFaces&
       const auto& e = end[static_cast<std::size_t>(k)];
       const double lo = (1 - w) * b[static_cast<std::size_t>(j)] + w * b[static_cast<std::size_t>(j) + 1];
       const double hi = (1 - w) * e[static_cast<std::size_t>(j)] + w * e[static_cast<std::size_t>(j) + 1];
+      band[i] = CellRegion::Root;
       if (std::isnan(lo) || std::isnan(hi)) continue;
       // The cell's angle in the flank's own parameter range (full-turn parts wrap).
       const surface::FlankDomain& dom = part.flanks[static_cast<std::size_t>(k)].surface.domain;
       double phi = std::atan2(c.y(), c.x());
       phi += core::two_pi * std::round((0.5 * (dom.phi_min_rad + dom.phi_max_rad) - phi) / core::two_pi);
-      band[i] = phi >= lo && phi <= hi;
+      if (phi >= lo && phi <= hi) band[i] = CellRegion::Band;
     }
   }
   return band;

@@ -37,4 +37,33 @@ std::vector<ToolPosition> positions_along(const toolpath::Toolpath& path, double
   return out;
 }
 
+std::vector<ToolPosition> positions_along(const post::MachineProgram& program, const post::Machine& machine,
+                                          double R, double step_mm, double tool_length_mm) {
+  std::vector<ToolPosition> out;
+  const post::MotionBlock* previous = nullptr;
+  const auto centre = [R](const post::ToolPose& p) { return ToolPosition{p.tip_mm + R * p.axis, p.axis}; };
+  for (const post::ProgramItem& item : program.items) {
+    const auto* block = std::get_if<post::MotionBlock>(&item);
+    if (!block) continue;
+    if (previous && !block->rapid) {
+      constexpr int kProbe = 8;
+      double length = 0.0;
+      Eigen::Vector3d last = post::interpolate(machine, *previous, *block, 0.0, tool_length_mm).tip_mm;
+      for (int k = 1; k <= kProbe; ++k) {
+        const Eigen::Vector3d p = post::interpolate(machine, *previous, *block, double(k) / kProbe, tool_length_mm).tip_mm;
+        length += (p - last).norm();
+        last = p;
+      }
+      const int n = std::max(1, static_cast<int>(std::ceil(length / step_mm)));
+      for (int k = 1; k <= n; ++k) {
+        out.push_back(centre(post::interpolate(machine, *previous, *block, static_cast<double>(k) / n, tool_length_mm)));
+      }
+    } else if (!block->rapid) {
+      out.push_back(centre(post::interpolate(machine, *block, *block, 1.0, tool_length_mm)));
+    }
+    previous = block;
+  }
+  return out;
+}
+
 }  // namespace helicam::verify

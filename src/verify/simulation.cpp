@@ -137,6 +137,10 @@ void cut(HeightField& f, const toolpath::Tool& tool, const std::vector<ToolPosit
       }
     }
   }
+  // Highest stock anywhere: a piece of the tool that stays above it cannot cut (the value only falls as the
+  // stock is cut, so using the first one is conservative).
+  double stock_top = -std::numeric_limits<double>::infinity();
+  for (const double m : tile_max) stock_top = std::max(stock_top, m);
   // The tool's pieces above the ball (flute, neck, shank, holder), each with its largest radius.
   std::vector<toolpath::ToolSection> sections;
   for (const toolpath::ToolSection& s : toolpath::envelope(tool)) {
@@ -163,6 +167,7 @@ void cut(HeightField& f, const toolpath::Tool& tool, const std::vector<ToolPosit
         p.rho = std::max(s.r_begin_mm, s.r_end_mm);
         const double sideways = p.rho * std::sqrt(std::max(0.0, 1.0 - a.z() * a.z()));
         p.z_low = std::min(p.p0.z(), p.p0.z() + p.length * a.z()) - sideways;
+        if (p.z_low >= stock_top) continue;  // above all the stock: it cannot cut
         pieces.push_back(p);
         reach = std::max(reach, std::hypot(p.p0.x() - pos.center_mm.x(), p.p0.y() - pos.center_mm.y()) + p.rho +
                                     p.length * std::sqrt(std::max(0.0, 1.0 - a.z() * a.z())));
@@ -209,13 +214,15 @@ void cut(HeightField& f, const toolpath::Tool& tool, const std::vector<ToolPosit
   });
 }
 
-DeviationReport deviation(const HeightField& f, const SimulationOptions& o, const std::vector<bool>& band) {
+DeviationReport deviation(const HeightField& f, const SimulationOptions& o, const std::vector<CellRegion>& regions) {
   DeviationReport r;
   r.deviation_mm.assign(f.z_mm.size(), std::numeric_limits<float>::quiet_NaN());
   double sum = 0.0;
   double deepest = 0.0;
   for (std::size_t i = 0; i < f.z_mm.size(); ++i) {
     if (std::isnan(f.z_mm[i])) continue;
+    const CellRegion region = regions.empty() ? CellRegion::Band : regions[i];
+    if (region == CellRegion::Ignored) continue;
     const double d = (f.z_mm[i] - f.design_z_mm[i]) * f.normal_z[i];
     r.deviation_mm[i] = static_cast<float>(d);
     ++r.cells;
@@ -224,7 +231,7 @@ DeviationReport deviation(const HeightField& f, const SimulationOptions& o, cons
       deepest = -d;
       r.worst_gouge_xy = f.center_of(static_cast<int>(i % f.nx), static_cast<int>(i / f.nx));
     }
-    if (band.empty() || band[i]) {
+    if (region == CellRegion::Band) {
       ++r.band_cells;
       r.max_scallop_mm = std::max(r.max_scallop_mm, d);
       sum += std::max(d, 0.0);

@@ -27,11 +27,22 @@ TEST(RunCommand, WritesToolpathsGougeReportsAndTheReport) {
   const fs::path out = fresh_dir("small");
   const auto r = run_command(kExe + " run tests/data/run-small.toml --out " + out.string(), kSource);
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
-  for (const char* f : {"cam.toolpath.csv", "cam.gouge.json", "gear.toolpath.csv", "gear.gouge.json",
-                        "tooth_front.toolpath.csv", "tooth_rear.toolpath.csv", "report.json"}) {
+  for (const char* f : {"cam.toolpath.csv", "cam.gouge.json", "cam.ngc", "gear.toolpath.csv", "gear.gouge.json",
+                        "gear.ngc", "tooth_front.toolpath.csv", "tooth_front.ngc", "tooth_rear.toolpath.csv",
+                        "tooth_rear.ngc", "report.json"}) {
     EXPECT_TRUE(fs::exists(out / f)) << f;
   }
-  EXPECT_EQ(std::distance(fs::directory_iterator(out), fs::directory_iterator()), 9);
+  EXPECT_EQ(std::distance(fs::directory_iterator(out), fs::directory_iterator()), 13);
+  // Every program runs through LinuxCNC's own interpreter without an error.
+  const fs::path scratch = fresh_dir("rs274");
+  fs::create_directories(scratch);
+  std::ofstream(scratch / "tool.tbl") << "T1 P1 Z0 D1\n";
+  for (const char* program : {"cam.ngc", "gear.ngc", "tooth_front.ngc", "tooth_rear.ngc"}) {
+    const auto rs = run_command("rs274 -t tool.tbl -g " + (out / program).string() + " canon.txt", scratch);
+    EXPECT_EQ(rs.exit_code, 0) << program << rs.err;
+    EXPECT_EQ(rs.err.find("rror"), std::string::npos) << program << rs.err;
+    EXPECT_NE(slurp(scratch / "canon.txt").find("STRAIGHT_FEED"), std::string::npos) << program;
+  }
   const auto report = nlohmann::json::parse(slurp(out / "report.json"));
   EXPECT_TRUE(report["ok"].get<bool>());
   ASSERT_EQ(report["operations"].size(), 4u);
@@ -44,6 +55,10 @@ TEST(RunCommand, WritesToolpathsGougeReportsAndTheReport) {
   }
   EXPECT_NEAR(report["operations"][1]["max_root_residual_mm"].get<double>(), 0.8934, 1e-3);
   EXPECT_EQ(report["design"]["z_O"], 38);
+  EXPECT_EQ(report["operations"][0]["machine"], "linuxcnc-xyzc");       // fixed axis: the 4-axis machine
+  EXPECT_EQ(report["operations"][1]["machine"], "linuxcnc-xyzac-trt");  // bisector: the trunnion
+  // On the 4-axis machine each helix pass is one exact block: far fewer blocks than poses would suggest.
+  EXPECT_LT(report["operations"][0]["blocks"].get<int>(), report["operations"][0]["poses"].get<int>() + 10);
   // The CSV: a header and one row per pose, as many as the report counts.
   std::ifstream csv(out / "cam.toolpath.csv");
   std::string line;
@@ -68,7 +83,8 @@ TEST(RunCommand, ACollidingShankFailsTheOperationWithItsReport) {
   const auto r = run_command(kExe + " run tests/data/run-collides.toml --out " + out.string(), kSource);
   EXPECT_EQ(r.exit_code, 4) << r.out << r.err;
   EXPECT_NE(r.out.find("FAILED: collision: neck"), std::string::npos) << r.out;
-  EXPECT_FALSE(fs::exists(out / "gear_fixed.toolpath.csv"));  // no program for a path that collides
+  EXPECT_FALSE(fs::exists(out / "gear_fixed.toolpath.csv"));  // no path and no program for a path that collides
+  EXPECT_FALSE(fs::exists(out / "gear_fixed.ngc"));
   const auto gouge = nlohmann::json::parse(slurp(out / "gear_fixed.gouge.json"));
   EXPECT_FALSE(gouge["clean"].get<bool>());
   EXPECT_EQ(gouge["worst_collision"]["body"], "neck");  // the slim cylinder right above the ball
@@ -84,6 +100,35 @@ TEST(RunCommand, TheGrooveBisectorClearsTheSameShank) {
   const auto r = run_command(kExe + " run " + job.string() + " --out " + out.string(), kSource);
   EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_TRUE(fs::exists(out / "gear_fixed.toolpath.csv"));
+  EXPECT_TRUE(fs::exists(out / "gear_fixed.ngc"));
+}
+
+TEST(RunCommand, VerifySimulatesWhatTheMachineProgramCuts) {
+  const fs::path out = fresh_dir("verify");
+  const auto r = run_command(kExe + " verify tests/data/run-small.toml --out " + out.string(), kSource);
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("simulated cut"), std::string::npos);
+  for (const char* op : {"cam", "gear"}) {
+    const auto d = nlohmann::json::parse(slurp(out / (std::string(op) + ".deviation.json")));
+    EXPECT_LE(d["max_gouge_mm"].get<double>(), 0.5e-3) << op;
+    EXPECT_LE(d["max_scallop_mm"].get<double>(), d["scallop_limit_mm"].get<double>()) << op;
+    EXPECT_GT(d["band_cells"].get<int>(), 1000) << op;
+  }
+  // The cam's root residual as simulated matches the exact pencil-point residual of the planner.
+  const auto report = nlohmann::json::parse(slurp(out / "report.json"));
+  EXPECT_NEAR(report["operations"][0]["simulated_root_residual_mm"].get<double>(),
+              report["operations"][0]["max_root_residual_mm"].get<double>(), 1e-3);
+}
+
+TEST(RunCommand, AnUnknownMachineIsRejected) {
+  const fs::path job = fresh_dir("machine-job.toml");
+  std::string text = slurp(fs::path(kSource) / "tests/data/run-collides.toml");
+  text += "machine = \"no-such-machine\"\n";
+  std::ofstream(job) << text;
+  const auto r = run_command(kExe + " run " + job.string() + " --out " + fresh_dir("machine").string(), kSource);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("operation[0].machine = \"no-such-machine\""), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("postprocessors"), std::string::npos) << r.err;
 }
 
 TEST(RunCommand, AJobWithoutOperationsIsRejected) {

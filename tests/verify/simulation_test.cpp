@@ -44,14 +44,16 @@ SimulationOptions coarse() {
 }
 
 /// Band: cells whose contact lies between radii a and b and angles phi0..phi1 on one flank.
-std::vector<bool> band_of(const HeightField& f, int flank, double a, double b, double phi0, double phi1) {
-  std::vector<bool> band(f.z_mm.size(), false);
+std::vector<CellRegion> band_of(const HeightField& f, int flank, double a, double b, double phi0, double phi1) {
+  std::vector<CellRegion> band(f.z_mm.size(), CellRegion::Ignored);
   for (int iy = 0; iy < f.ny; ++iy) {
     for (int ix = 0; ix < f.nx; ++ix) {
       const std::size_t i = static_cast<std::size_t>(iy) * f.nx + ix;
       const Eigen::Vector2d c = f.center_of(ix, iy);
       const double phi = std::atan2(c.y(), c.x());
-      band[i] = f.flank[i] == flank && c.norm() >= a && c.norm() <= b && phi >= phi0 && phi <= phi1;
+      if (f.flank[i] == flank && c.norm() >= a && c.norm() <= b && phi >= phi0 && phi <= phi1) {
+        band[i] = CellRegion::Band;
+      }
     }
   }
   return band;

@@ -10,6 +10,7 @@
 #include "helicam/cad/carrier.hpp"
 #include "helicam/collision/check_toolpath.hpp"
 #include "helicam/collision/response.hpp"
+#include "helicam/post/machine.hpp"
 #include "helicam/surface/part_faces.hpp"
 #include "helicam/toolpath/plan.hpp"
 #include "helicam/toolpath/tool.hpp"
@@ -42,6 +43,10 @@ struct Operation {
   double rapid_mm_per_min = 10000.0;      ///< rapid traverse for the time estimate [mm/min], > 0
   collision::CheckOptions check;          ///< gouge tolerance and tool-body clearance
   collision::ResponseOptions response;    ///< what to do when the check finds gouges or collisions
+  post::Machine machine;                  ///< the machine and controller the G-code is for (postprocessors/<name>.toml)
+  double post_tolerance_mm = 0.001;       ///< tool-tip deviation allowed where the post linearizes [mm], > 0
+  double spindle_rpm = 10000.0;           ///< spindle speed [1/min], > 0
+  int tool_number = 1;                    ///< T and H number, >= 1
   bool verify = false;                    ///< simulate the material removal as a step of `helicam run`
   verify::SimulationOptions simulation;   ///< grid and stock of that simulation (and of `helicam verify`)
 };
@@ -58,6 +63,10 @@ struct Job {
   /// The tool an operation names (validated to exist).
   const toolpath::Tool& tool_of(const Operation& op) const;
 };
+
+/// Where the shipped machine files are: $HELICAM_POSTPROCESSORS when set, else the postprocessors/ folder of
+/// the source tree helicam was built from.
+std::filesystem::path postprocessors_dir();
 
 /// The exact faces of a part of the job's drive, in the frame it is machined in.
 surface::PartFaces part_faces(const Job& job, surface::PartKind kind);

@@ -35,6 +35,10 @@ struct OperationSummary {
   std::size_t poses_dropped = 0;       ///< by a trim response
   std::size_t poses_lifted = 0;        ///< by a retract response
   std::vector<std::string> findings;   ///< planner findings (axis goal missed, band limits), as text
+  std::string machine;                 ///< the machine the G-code is for
+  int blocks = 0;                      ///< motion blocks of the program
+  std::size_t gcode_bytes = 0;         ///< size of the G-code file
+  double max_post_deviation_mm = 0.0;  ///< largest sampled tool-tip deviation of the controller's interpolation [mm]
   bool verified = false;               ///< the material removal was simulated
   double sim_max_gouge_mm = 0.0;       ///< simulated: deepest cut below the design [mm]
   double sim_max_scallop_mm = 0.0;     ///< simulated: most material left in the reachable band [mm]
@@ -54,10 +58,11 @@ struct RunResult {
 
 struct RunOptions {
   bool verify_all = false;  ///< simulate every operation (helicam verify), not only those with verify = true
+  std::string version;      ///< helicam version for the G-code headers
 };
 
-/// Runs the job's operations and writes DIR/<operation>.toolpath.csv, DIR/<operation>.gouge.json and
-/// DIR/report.json. Throws core::InvalidInput for an output directory that cannot be written; failed
+/// Runs the job's operations and writes DIR/<operation>.<ext> (G-code for the operation's machine),
+/// DIR/<operation>.toolpath.csv, DIR/<operation>.gouge.json and DIR/report.json. Throws core::InvalidInput for an output directory that cannot be written; failed
 /// operations are results (ok = false, their gouge report still written), not exceptions.
 /// With simulation, also DIR/<operation>.deviation.json; an operation whose simulated gouge exceeds its gouge
 /// tolerance, or whose scallop exceeds its target by more than the simulation's own error, is not ok.

@@ -9,9 +9,10 @@
 
 namespace helicam::verify {
 
-/// True for the cells on one of `flanks` with radius in [r_min, r_max] whose angle lies in the flank's
-/// reachable band for a ball of radius R (band limits tabulated at 65 radii and interpolated linearly).
-std::vector<bool> reachable_band(const HeightField& field, const surface::PartFaces& part, double ball_radius_mm,
+/// The region of every cell for a ball of radius R cutting `flanks` between radii r_min and r_max: Band where the
+/// cell's angle lies in its flank's reachable band (limits tabulated at 65 radii, interpolated linearly), Root
+/// elsewhere on those flanks and radii, Ignored for the other cells.
+std::vector<CellRegion> reachable_band(const HeightField& field, const surface::PartFaces& part, double ball_radius_mm,
                                  const std::vector<int>& flanks, double r_min_mm, double r_max_mm);
 
 }  // namespace helicam::verify

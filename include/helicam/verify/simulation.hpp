@@ -6,6 +6,7 @@
 /// shank cylinders above it along its (possibly tilted) axis. Part frame, mm.
 
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <vector>
 
@@ -66,8 +67,9 @@ struct DeviationReport {
   double max_gouge_mm = 0.0;         ///< deepest cut below the design (>= 0; 0: none) [mm]
   double max_scallop_mm = 0.0;       ///< most material left inside the reachable band [mm]
   double mean_scallop_mm = 0.0;      ///< mean material left inside the band [mm]
-  double max_outside_band_mm = 0.0;  ///< most material left outside the band (the roots), capped by the allowance [mm]
-  bool outside_band_capped = false;  ///< some cell outside the band was never cut: the residual there is >= the allowance
+  double max_outside_band_mm = 0.0;  ///< most material left in the root regions (selected flanks and radii, outside
+                                     ///< the band), capped by the allowance [mm]
+  bool outside_band_capped = false;  ///< some root cell was never cut: the residual there is >= the allowance
   std::size_t cells = 0;             ///< cells compared
   std::size_t band_cells = 0;        ///< cells inside the reachable band
   std::size_t uncut_band_cells = 0;  ///< cells of the band the tool never touched
@@ -76,9 +78,15 @@ struct DeviationReport {
   std::vector<float> deviation_mm;   ///< per cell (NaN outside), for display
 };
 
-/// Which cells are inside the reachable band: band[i] true where the ball can reach the design surface
-/// (the caller derives it, e.g. from toolpath reachability). Empty: every cell counts as band.
+/// What a cell is for the report.
+enum class CellRegion : std::uint8_t {
+  Ignored,  ///< not part of the operation (another flank, outside its radii)
+  Band,     ///< the ball can reach the design surface here: scallop and uncut area are measured
+  Root,     ///< on a selected flank and radius but beyond the band: the material the ball must leave
+};
+
+/// Per cell its region (the caller derives it, e.g. verify::reachable_band). Empty: every cell is Band.
 DeviationReport deviation(const HeightField& simulated, const SimulationOptions& options,
-                          const std::vector<bool>& band = {});
+                          const std::vector<CellRegion>& regions = {});
 
 }  // namespace helicam::verify

@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include "helicam/job/cad_export.hpp"
+#include "helicam/job/posting.hpp"
 
 namespace helicam::cli {
 
@@ -45,5 +46,17 @@ int run_run(const RunOptions& options);
 CLI::App* add_verify_command(CLI::App& app, RunOptions& options);
 /// Runs every operation with the material-removal simulation; exit 4 when a gouge or scallop limit is exceeded.
 int run_verify(const RunOptions& options);
+
+struct PostOptions {
+  std::string toolpath_file;   ///< <op>.toolpath.csv from helicam run
+  std::string machine;         ///< machine name or .toml file
+  std::string out_file;        ///< G-code file; empty: beside the toolpath
+  job::PostSettings settings;  ///< feed, spindle, tool number, tolerance
+};
+
+/// Registers `helicam post`.
+CLI::App* add_post_command(CLI::App& app, PostOptions& options);
+/// Re-posts a saved toolpath for a machine.
+int run_post(const PostOptions& options);
 
 }  // namespace helicam::cli

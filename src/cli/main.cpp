@@ -34,6 +34,8 @@ int main(int argc, char** argv) {
   CLI::App* run_cmd = helicam::cli::add_run_command(app, run);
   helicam::cli::RunOptions verify;
   CLI::App* verify_cmd = helicam::cli::add_verify_command(app, verify);
+  helicam::cli::PostOptions post;
+  CLI::App* post_cmd = helicam::cli::add_post_command(app, post);
 
   try {
     app.parse(argc, argv);
@@ -53,6 +55,7 @@ int main(int argc, char** argv) {
     if (cad_cmd->parsed()) return helicam::cli::run_cad(cad);
     if (run_cmd->parsed()) return helicam::cli::run_run(run);
     if (verify_cmd->parsed()) return helicam::cli::run_verify(verify);
+    if (post_cmd->parsed()) return helicam::cli::run_post(post);
   } catch (const helicam::core::InvalidInput& e) {
     for (const auto& d : e.diagnostics()) spdlog::error("{}", helicam::core::format(d));
     return kExitInvalidInput;

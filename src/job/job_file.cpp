@@ -9,6 +9,7 @@
 #include <toml++/toml.h>
 
 #include "helicam/core/units.hpp"
+#include "helicam/job/posting.hpp"
 #include "table_reader.hpp"
 
 namespace helicam::job {
@@ -243,21 +244,17 @@ std::vector<Operation> read_operations(const toml::array* tables, const Job& job
         t.text("machine", "a machine of postprocessors/ or a .toml file")
             .value_or(op.axis == AxisChoice::Fixed ? "linuxcnc-xyzc" : "linuxcnc-xyzac-trt");
     {
-      const bool is_file = machine_name.size() > 5 && machine_name.substr(machine_name.size() - 5) == ".toml";
-      const std::filesystem::path file = is_file ? std::filesystem::path(source).parent_path() / machine_name
-                                                 : post::machine_file(postprocessors_dir(), machine_name);
       try {
-        op.machine = post::read_machine(file);
+        op.machine = load_machine(machine_name, std::filesystem::path(source).parent_path());
       } catch (const core::InvalidInput& e) {
         problems.insert(problems.end(), e.diagnostics().begin(), e.diagnostics().end());
       } catch (const core::IoError& e) {
         if (table->get("machine")) {
-          t.reject("machine", fmt::format("no machine file {} ({}); shipped machines are in {}", file.string(),
-                                          e.what(), postprocessors_dir().string()));
+          t.reject("machine", fmt::format("no such machine ({}); shipped machines are in {}", e.what(),
+                                          postprocessors_dir().string()));
         } else {
           problems.push_back(file_problem(source, fmt::format("operation[{}]", i), nullptr,
-                                          fmt::format("the default machine file {} cannot be read: {}", file.string(),
-                                                      e.what())));
+                                          fmt::format("the default machine cannot be read: {}", e.what())));
         }
       }
     }

@@ -15,6 +15,7 @@
 #include "helicam/core/atomic_file.hpp"
 #include "helicam/core/units.hpp"
 #include "helicam/drive/design_summary.hpp"
+#include "helicam/job/posting.hpp"
 #include "helicam/job/report_json.hpp"
 #include "helicam/job/toolpath_csv.hpp"
 #include "helicam/mesh/tessellate.hpp"
@@ -203,16 +204,12 @@ void simulate(const Operation& op, const toolpath::Tool& tool, const surface::Pa
 /// Posts the path for the operation's machine: the program, and the G-code file written to the staging folder.
 post::MachineProgram post_operation(const Job& job, const Operation& op, const toolpath::Toolpath& path,
                                     const std::string& version, OperationSummary& s, Staging& staging) {
-  post::MoveSettings settings;
+  PostSettings settings;
   settings.feed_mm_per_min = op.feed_mm_per_min;
-  settings.link_feed_mm_per_min = op.feed_mm_per_min;
-  settings.plunge_feed_mm_per_min = 0.5 * op.feed_mm_per_min;
   settings.spindle_rpm = op.spindle_rpm;
   settings.tool_number = op.tool_number;
   settings.tool_name = op.tool;
-  post::ProgramOptions options;
-  options.tip_tolerance_mm = op.post_tolerance_mm;
-  const post::MachineProgram program = post::make_program(post::to_moves(path, settings), op.machine, options);
+  settings.tip_tolerance_mm = op.post_tolerance_mm;
   post::ProgramHeader header;
   header.program = op.name;
   header.job = job.source;
@@ -221,15 +218,15 @@ post::MachineProgram post_operation(const Job& job, const Operation& op, const t
   header.tolerances = fmt::format("scallop {} mm, chord {} mm, gouge {} mm, post tip {} mm", op.plan.scallop_mm,
                                   op.plan.chord_tolerance_mm, op.check.gouge_tolerance_mm, op.post_tolerance_mm);
   header.version = version;
-  const post::Gcode gcode = post::emit_gcode(program, op.machine, header);
+  Posted posted = post_toolpath(path, op.machine, settings, header);
   s.machine = op.machine.name;
-  s.blocks = program.stats.motion_blocks;
-  s.gcode_bytes = gcode.text.size();
-  s.max_post_deviation_mm = program.stats.max_tip_deviation_mm;
+  s.blocks = posted.program.stats.motion_blocks;
+  s.gcode_bytes = posted.gcode.size();
+  s.max_post_deviation_mm = posted.program.stats.max_tip_deviation_mm;
   const fs::path file = staging.file(op.name + "." + op.machine.dialect.extension);
-  core::write_file_atomically(file, gcode.text);
+  core::write_file_atomically(file, posted.gcode);
   s.files.push_back(file.filename());
-  return program;
+  return std::move(posted.program);
 }
 
 OperationSummary run_operation(const Job& job, const Operation& op, Checkers& checkers, Staging& staging,
@@ -293,7 +290,7 @@ OperationSummary run_operation(const Job& job, const Operation& op, Checkers& ch
   const bool clean = s.ok;
   if (clean) {
     const fs::path path_file = staging.file(op.name + ".toolpath.csv");
-    core::write_file_atomically(path_file, toolpath_csv(path));
+    core::write_file_atomically(path_file, toolpath_csv(path, {op.name, s.part, op.tool}));
     s.files.push_back(path_file.filename());
     try {
       const post::MachineProgram program = post_operation(job, op, path, options.version, s, staging);

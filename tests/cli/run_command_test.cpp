@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "../support/run_command.hpp"
@@ -135,6 +136,50 @@ TEST(RunCommand, AJobWithoutOperationsIsRejected) {
   const auto r = run_command(kExe + " run samples/d1.toml --out " + fresh_dir("none").string(), kSource);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("has no [[operation]]"), std::string::npos) << r.err;
+}
+
+}  // namespace
+
+namespace {
+
+/// The program without its header comments (job and tolerance lines differ between run and post).
+std::string body(const std::string& text) {
+  std::string out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("(job:", 0) == 0 || line.rfind("(tolerances:", 0) == 0) continue;
+    out += line + "\n";
+  }
+  return out;
+}
+
+TEST(PostCommand, RepostingASavedToolpathGivesTheSameProgramAndOtherMachines) {
+  const fs::path out = fresh_dir("post");
+  ASSERT_EQ(run_command(kExe + " run tests/data/run-small.toml --out " + out.string(), kSource).exit_code, 0);
+  const auto again = run_command(kExe + " post " + (out / "cam.toolpath.csv").string() +
+                                     " --machine linuxcnc-xyzc --out " + (out / "again.ngc").string(),
+                                 kSource);
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(body(slurp(out / "again.ngc")), body(slurp(out / "cam.ngc")));  // the CSV round trip is exact
+  const auto fanuc = run_command(kExe + " post " + (out / "cam.toolpath.csv").string() + " --machine fanuc-xyzac-tcp",
+                                 kSource);
+  ASSERT_EQ(fanuc.exit_code, 0) << fanuc.err;
+  EXPECT_TRUE(fs::exists(out / "cam.nc"));
+  EXPECT_NE(slurp(out / "cam.nc").find("G43.4"), std::string::npos);
+}
+
+TEST(PostCommand, BadInputIsRejectedWithoutOutput) {
+  const fs::path out = fresh_dir("post-bad");
+  fs::create_directories(out);
+  std::ofstream(out / "broken.toolpath.csv") << "# helicam toolpath, ball_radius_mm=1, operation=x, part=y, tool=z\n"
+                                                "pose,move,screw_angle_rad\n0,start,0\n";
+  const auto r = run_command(kExe + " post " + (out / "broken.toolpath.csv").string() + " --machine linuxcnc-xyzc",
+                             kSource);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("broken.toolpath.csv:3"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out / "x.ngc"));
+  const auto m = run_command(kExe + " post " + (out / "broken.toolpath.csv").string() + " --machine nope", kSource);
+  EXPECT_EQ(m.exit_code, 2);
 }
 
 }  // namespace

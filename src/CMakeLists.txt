@@ -25,7 +25,7 @@ helicam_module(job
   SOURCES job/table_reader.cpp job/job_file.cpp job/report_json.cpp job/staging.cpp job/cad_export.cpp
           job/toolpath_csv.cpp job/posting.cpp job/run.cpp
   PUBLIC_DEPS helicam::surface helicam::cad helicam::toolpath helicam::collision helicam::verify helicam::post
-              nlohmann_json::nlohmann_json
+              helicam::preview nlohmann_json::nlohmann_json
   PRIVATE_DEPS helicam::mesh tomlplusplus::tomlplusplus fmt::fmt)
 target_compile_definitions(helicam_job PRIVATE HELICAM_POSTPROCESSORS_DIR="${PROJECT_SOURCE_DIR}/postprocessors")
 add_executable(helicam cli/main.cpp cli/cmd_design.cpp cli/cmd_cad.cpp cli/cmd_run.cpp cli/cmd_post.cpp)

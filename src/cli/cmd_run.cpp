@@ -43,6 +43,27 @@ std::string summary_table(const job::Job& job, const std::string& out_dir, const
   return out;
 }
 
+void add_common(CLI::App* cmd, RunOptions& options) {
+  cmd->add_option("job", options.job_file, "Job file (TOML) with [design], [[tool]] and [[operation]]")->required();
+  cmd->add_option("--out", options.out_dir, "Output directory, created when missing")->required();
+  cmd->add_flag("--png", options.png, "Also render DIR/preview_<operation>.png (needs an X display: use xvfb-run)");
+  cmd->add_option("--width", options.width_px, "PNG width [px]")->capture_default_str();
+  cmd->add_option("--height", options.height_px, "PNG height [px]")->capture_default_str();
+  cmd->add_option("--color-by", options.color_by,
+                  "Toolpath array the PNG colours by: feed_kind, pass, move_kind, flank, contact_r_mm, gouge, ...")
+      ->capture_default_str();
+}
+
+job::RunOptions job_options(const RunOptions& o) {
+  job::RunOptions r;
+  r.version = HELICAM_VERSION;
+  r.png = o.png;
+  r.render.width_px = o.width_px;
+  r.render.height_px = o.height_px;
+  r.render.color_by = o.color_by;
+  return r;
+}
+
 int run_job_command(const std::string& job_file, const std::string& out_dir, const job::RunOptions& options) {
   const job::Job job = job::read_job_file(job_file);
   if (job.operations.empty()) {
@@ -61,27 +82,38 @@ int run_job_command(const std::string& job_file, const std::string& out_dir, con
 }  // namespace
 
 CLI::App* add_verify_command(CLI::App& app, RunOptions& options) {
-  CLI::App* cmd = app.add_subcommand(
-      "verify", "Plan, check and simulate the material removal of every operation; DIR/<op>.deviation.json");
-  cmd->add_option("job", options.job_file, "Job file (TOML) with [design], [[tool]] and [[operation]]")->required();
-  cmd->add_option("--out", options.out_dir, "Output directory, created when missing")->required();
+  CLI::App* cmd = app.add_subcommand("verify",
+                                     "Run every operation and simulate what its G-code cuts: DIR/<op>.deviation.json/.vti");
+  add_common(cmd, options);
   return cmd;
 }
 
 int run_verify(const RunOptions& options) {
-  return run_job_command(options.job_file, options.out_dir, {true, HELICAM_VERSION});
+  job::RunOptions r = job_options(options);
+  r.verify_all = true;
+  return run_job_command(options.job_file, options.out_dir, r);
+}
+
+CLI::App* add_preview_command(CLI::App& app, RunOptions& options) {
+  CLI::App* cmd = app.add_subcommand(
+      "preview", "Plan and check every operation; write DIR/preview.vtm (ParaView) and, with --png, pictures");
+  add_common(cmd, options);
+  return cmd;
+}
+
+int run_preview(const RunOptions& options) {
+  job::RunOptions r = job_options(options);
+  r.post = false;
+  return run_job_command(options.job_file, options.out_dir, r);
 }
 
 CLI::App* add_run_command(CLI::App& app, RunOptions& options) {
   CLI::App* cmd = app.add_subcommand(
       "run", "Plan, check and write every operation of a job: DIR/<op>.toolpath.csv, <op>.gouge.json, report.json");
-  cmd->add_option("job", options.job_file, "Job file (TOML) with [design], [[tool]] and [[operation]]")->required();
-  cmd->add_option("--out", options.out_dir, "Output directory, created when missing")->required();
+  add_common(cmd, options);
   return cmd;
 }
 
-int run_run(const RunOptions& options) {
-  return run_job_command(options.job_file, options.out_dir, {false, HELICAM_VERSION});
-}
+int run_run(const RunOptions& options) { return run_job_command(options.job_file, options.out_dir, job_options(options)); }
 
 }  // namespace helicam::cli

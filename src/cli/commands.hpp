@@ -32,8 +32,12 @@ CLI::App* add_cad_command(CLI::App& app, CadOptions& options);
 int run_cad(const CadOptions& options);
 
 struct RunOptions {
-  std::string job_file;  ///< the job whose operations run
-  std::string out_dir;   ///< where toolpaths, gouge reports and report.json go
+  std::string job_file;             ///< the job whose operations run
+  std::string out_dir;              ///< where toolpaths, gouge reports and report.json go
+  bool png = false;                 ///< render a PNG per operation (needs an X display, e.g. Xvfb)
+  int width_px = 1024;              ///< PNG width
+  int height_px = 768;              ///< PNG height
+  std::string color_by = "feed_kind";  ///< toolpath array the PNG colours by
 };
 
 /// Registers `helicam run`.
@@ -41,6 +45,10 @@ CLI::App* add_run_command(CLI::App& app, RunOptions& options);
 /// Runs it: files in the output directory, a table on stdout, findings as warnings on stderr; exit 4 when an
 /// operation fails its gouge/collision check (or its simulated cut, when simulated).
 int run_run(const RunOptions& options);
+
+/// Registers `helicam preview` (plans and checks, writes previews and PNGs; no G-code).
+CLI::App* add_preview_command(CLI::App& app, RunOptions& options);
+int run_preview(const RunOptions& options);
 
 /// Registers `helicam verify` (the same options as run).
 CLI::App* add_verify_command(CLI::App& app, RunOptions& options);

@@ -34,6 +34,8 @@ int main(int argc, char** argv) {
   CLI::App* run_cmd = helicam::cli::add_run_command(app, run);
   helicam::cli::RunOptions verify;
   CLI::App* verify_cmd = helicam::cli::add_verify_command(app, verify);
+  helicam::cli::RunOptions preview;
+  CLI::App* preview_cmd = helicam::cli::add_preview_command(app, preview);
   helicam::cli::PostOptions post;
   CLI::App* post_cmd = helicam::cli::add_post_command(app, post);
 
@@ -56,6 +58,7 @@ int main(int argc, char** argv) {
     if (run_cmd->parsed()) return helicam::cli::run_run(run);
     if (verify_cmd->parsed()) return helicam::cli::run_verify(verify);
     if (post_cmd->parsed()) return helicam::cli::run_post(post);
+    if (preview_cmd->parsed()) return helicam::cli::run_preview(preview);
   } catch (const helicam::core::InvalidInput& e) {
     for (const auto& d : e.diagnostics()) spdlog::error("{}", helicam::core::format(d));
     return kExitInvalidInput;

@@ -22,6 +22,8 @@
 #include "helicam/post/gcode.hpp"
 #include "helicam/post/moves.hpp"
 #include "helicam/post/program.hpp"
+#include "helicam/preview/deviation_preview.hpp"
+#include "helicam/preview/job_preview.hpp"
 #include "helicam/verify/band.hpp"
 #include "helicam/verify/positions.hpp"
 #include "helicam/verify/simulation.hpp"
@@ -134,15 +136,18 @@ class Checkers {
     auto& slot = checkers_[kind];
     if (!slot) {
       surface::PartFaces part = part_faces(job_, kind);
-      const mesh::TessellationResult tess = mesh::tessellate(part);
-      slot = std::make_unique<collision::GougeChecker>(std::move(part), tess);
+      meshes_[kind] = mesh::tessellate(part);
+      slot = std::make_unique<collision::GougeChecker>(std::move(part), meshes_[kind]);
     }
     return *slot;
   }
+  /// The parts' meshes, in the order they were first needed... by kind.
+  const std::map<surface::PartKind, mesh::TessellationResult>& meshes() const { return meshes_; }
 
  private:
   const Job& job_;
   std::map<surface::PartKind, std::unique_ptr<collision::GougeChecker>> checkers_;
+  std::map<surface::PartKind, mesh::TessellationResult> meshes_;
 };
 
 /// Simulation error allowed on top of the scallop target: the motion sampling (0.1 um) and the grid.
@@ -199,6 +204,10 @@ void simulate(const Operation& op, const toolpath::Tool& tool, const surface::Pa
   const fs::path file = staging.file(op.name + ".deviation.json");
   core::write_file_atomically(file, report.dump(1) + "\n");
   s.files.push_back(file.filename());
+  const preview::GridValues grid{stock.nx, stock.ny, stock.x0_mm, stock.y0_mm, stock.cell_mm, d.deviation_mm, stock.z_mm};
+  const fs::path vti = staging.file(op.name + ".deviation.vti");
+  preview::write_deviation_vti(vti, grid);
+  s.files.push_back(vti.filename());
 }
 
 /// Posts the path for the operation's machine: the program, and the G-code file written to the staging folder.
@@ -230,7 +239,7 @@ post::MachineProgram post_operation(const Job& job, const Operation& op, const t
 }
 
 OperationSummary run_operation(const Job& job, const Operation& op, Checkers& checkers, Staging& staging,
-                               const RunOptions& options) {
+                               const RunOptions& options, preview::JobPreview& shown) {
   OperationSummary s;
   s.name = op.name;
   s.part = cad::part_name(op.part);
@@ -276,6 +285,17 @@ OperationSummary run_operation(const Job& job, const Operation& op, Checkers& ch
   if (!checked.ok) s.error = checked.error.empty() ? "the corrected path still gouges or collides" : checked.error;
 
   const toolpath::Toolpath& path = checked.path;
+  if (options.preview) {
+    preview::OperationPreview view;
+    view.name = op.name;
+    view.toolpath = path;
+    view.tool = tool;
+    for (const toolpath::PassInfo& pass : path.passes) {  // the tool at the start of a few passes
+      if (view.tool_poses.size() < 4) view.tool_poses.push_back(pass.first_pose);
+    }
+    view.report = checked.after;
+    shown.operations.push_back(std::move(view));
+  }
   s.poses = static_cast<int>(path.poses.size());
   s.screw_moves = static_cast<int>(
       std::count_if(path.moves.begin(), path.moves.end(), [](const auto& m) { return std::holds_alternative<toolpath::ScrewMove>(m); }));
@@ -288,7 +308,7 @@ OperationSummary run_operation(const Job& job, const Operation& op, Checkers& ch
   core::write_file_atomically(gouge_file, gouge.dump(1) + "\n");
   s.files.push_back(gouge_file.filename());
   const bool clean = s.ok;
-  if (clean) {
+  if (clean && options.post) {
     const fs::path path_file = staging.file(op.name + ".toolpath.csv");
     core::write_file_atomically(path_file, toolpath_csv(path, {op.name, s.part, op.tool}));
     s.files.push_back(path_file.filename());
@@ -317,18 +337,42 @@ bool RunResult::ok() const {
 }
 
 RunResult run_job(const Job& job, const fs::path& out_dir, const RunOptions& options) {
+  if (options.png && !preview::display_available()) {
+    throw core::IoError("PNG pictures need an X display and none answers; run helicam under "
+                        "xvfb-run -a -s \"-screen 0 1024x768x24\" helicam ...");
+  }
   Staging staging(out_dir);
+  preview::JobPreview shown;
   Checkers checkers(job);
   RunResult result;
   json ops = json::array();
   for (const Operation& op : job.operations) {
-    result.operations.push_back(run_operation(job, op, checkers, staging, options));
+    result.operations.push_back(run_operation(job, op, checkers, staging, options, shown));
     ops.push_back(summary_json(result.operations.back()));
   }
   result.report = {{"job", job.source},
                    {"design", to_json(drive::summarize(job.design))},
                    {"operations", ops},
                    {"ok", result.ok()}};
+  if (options.preview) {
+    for (const auto& [kind, tess] : checkers.meshes()) {
+      shown.parts.push_back({cad::part_name(kind), tess.mesh, tess.triangle_faces});
+    }
+    preview::write_job_preview(staging.dir(), "preview", shown);
+    if (options.png) {
+      // One picture per operation, with only the part it cuts (the parts share one frame).
+      for (std::size_t i = 0; i < job.operations.size() && i < shown.operations.size(); ++i) {
+        const std::string part = cad::part_name(job.operations[i].part);
+        preview::JobPreview one;
+        for (const auto& p : shown.parts) {
+          if (p.name == part) one.parts.push_back(p);
+        }
+        one.operations.push_back(shown.operations[i]);
+        preview::render_png(staging.file("preview_" + preview::file_name_part(job.operations[i].name) + ".png"), one,
+                            options.render);
+      }
+    }
+  }
   core::write_file_atomically(staging.file("report.json"), result.report.dump(1) + "\n");
   staging.publish();
   return result;

@@ -27,7 +27,11 @@ Staging::~Staging() {
 }
 
 void Staging::publish() {
-  for (const auto& entry : fs::directory_iterator(dir_)) fs::rename(entry.path(), out_ / entry.path().filename());
+  for (const auto& entry : fs::directory_iterator(dir_)) {
+    const fs::path target = out_ / entry.path().filename();
+    if (entry.is_directory() && fs::is_directory(target)) fs::remove_all(target);
+    fs::rename(entry.path(), target);
+  }
 }
 
 void Staging::fail(const std::string& why) const {

@@ -17,7 +17,10 @@ class Staging {
   ~Staging();
   /// Where a file of this name is made.
   std::filesystem::path file(const std::string& name) const { return dir_ / name; }
-  /// Moves every staged file into the output directory (each rename atomic).
+  /// The staging folder itself (for writers that make several files in a folder).
+  const std::filesystem::path& dir() const { return dir_; }
+  /// Moves every staged file and folder into the output directory (each rename atomic; a folder of the same
+  /// name from an earlier run is replaced).
   void publish();
 
  private:

@@ -6,7 +6,7 @@ find_package(X11 REQUIRED)
 
 helicam_module(preview
   SOURCES vtk_polydata.cpp part_preview.cpp toolpath_preview.cpp tool_preview.cpp multiblock.cpp
-          job_preview.cpp render_png.cpp
+          job_preview.cpp render_png.cpp deviation_preview.cpp
   PUBLIC_DEPS helicam::mesh helicam::toolpath helicam::collision
   PRIVATE_DEPS ${VTK_LIBRARIES} X11::X11)
 # VTK's headers come through its imported targets, hence SYSTEM: the warnings stay ours.

@@ -183,3 +183,39 @@ TEST(PostCommand, BadInputIsRejectedWithoutOutput) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(PreviewCommand, WritesTheMultiblockAndOnePicturePerOperationUnderXvfb) {
+  const fs::path out = fresh_dir("preview");
+  const auto r = run_command("xvfb-run -a -s '-screen 0 1024x768x24' " + kExe +
+                                 " preview tests/data/run-small.toml --png --width 320 --height 240 --out " + out.string(),
+                             kSource);
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_TRUE(fs::exists(out / "preview.vtm"));
+  EXPECT_TRUE(fs::exists(out / "preview" / "part_wave_generator.vtp"));
+  EXPECT_TRUE(fs::exists(out / "preview" / "gear_toolpath.vtp"));
+  EXPECT_FALSE(fs::exists(out / "cam.ngc"));  // preview writes no G-code
+  for (const char* op : {"cam", "gear", "tooth_front", "tooth_rear"}) {
+    const std::string png = slurp(out / ("preview_" + std::string(op) + ".png"));
+    ASSERT_GT(png.size(), 24u) << op;
+    EXPECT_EQ(png.substr(1, 3), "PNG") << op;
+    // Width and height from the IHDR chunk, big-endian at bytes 16 and 20.
+    const auto be32 = [&](std::size_t at) {
+      return (unsigned(static_cast<unsigned char>(png[at])) << 24) | (unsigned(static_cast<unsigned char>(png[at + 1])) << 16) |
+             (unsigned(static_cast<unsigned char>(png[at + 2])) << 8) | unsigned(static_cast<unsigned char>(png[at + 3]));
+    };
+    EXPECT_EQ(be32(16), 320u) << op;
+    EXPECT_EQ(be32(20), 240u) << op;
+  }
+}
+
+TEST(PreviewCommand, WithoutADisplayThePngRequestSaysHowToGetOne) {
+  const auto r = run_command("env -u DISPLAY " + kExe + " preview tests/data/run-small.toml --png --out " +
+                                 fresh_dir("no-display").string(),
+                             kSource);
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find("xvfb-run"), std::string::npos) << r.err;
+}
+
+}  // namespace

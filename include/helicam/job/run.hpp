@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "helicam/job/job_file.hpp"
+#include "helicam/preview/render_png.hpp"
 
 namespace helicam::job {
 
@@ -59,12 +60,17 @@ struct RunResult {
 struct RunOptions {
   bool verify_all = false;  ///< simulate every operation (helicam verify), not only those with verify = true
   std::string version;      ///< helicam version for the G-code headers
+  bool post = true;         ///< write G-code (false: helicam preview)
+  bool preview = true;      ///< write DIR/preview.vtm and DIR/preview/ (parts, toolpaths, tools)
+  bool png = false;         ///< also render DIR/preview_<operation>.png (needs an X display, e.g. Xvfb)
+  preview::RenderOptions render;  ///< picture size and colouring
 };
 
 /// Runs the job's operations and writes DIR/<operation>.<ext> (G-code for the operation's machine),
 /// DIR/<operation>.toolpath.csv, DIR/<operation>.gouge.json and DIR/report.json. Throws core::InvalidInput for an output directory that cannot be written; failed
 /// operations are results (ok = false, their gouge report still written), not exceptions.
-/// With simulation, also DIR/<operation>.deviation.json; an operation whose simulated gouge exceeds its gouge
+/// With previews, DIR/preview.vtm and DIR/preview/*.vtp (and PNGs on request). With simulation, also
+/// DIR/<operation>.deviation.json and DIR/<operation>.deviation.vti; an operation whose simulated gouge exceeds its gouge
 /// tolerance, or whose scallop exceeds its target by more than the simulation's own error, is not ok.
 RunResult run_job(const Job& job, const std::filesystem::path& out_dir, const RunOptions& options = {});
 

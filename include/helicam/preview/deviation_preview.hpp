@@ -1,0 +1,26 @@
+#pragma once
+/// \file The simulated deviation from the design as a VTK image (.vti, ParaView opens it directly): a grid
+/// of the face plane with point data "deviation_um" (material left > 0, gouge < 0; NaN where no part is) and
+/// "height_mm" (the simulated surface), written atomically.
+
+#include <filesystem>
+#include <vector>
+
+namespace helicam::preview {
+
+/// A regular grid of the face plane: nx by ny points from (x0, y0) at spacing cell_mm, row-major values.
+struct GridValues {
+  int nx = 0;
+  int ny = 0;
+  double x0_mm = 0.0;
+  double y0_mm = 0.0;
+  double cell_mm = 0.0;
+  std::vector<float> deviation_mm;  ///< per point; NaN outside the part
+  std::vector<double> height_mm;    ///< per point; NaN outside the part
+};
+
+/// Writes the grid as .vti. Throws core::InvalidInput for sizes that do not match, core::IoError when the
+/// file cannot be written.
+void write_deviation_vti(const std::filesystem::path& path, const GridValues& grid);
+
+}  // namespace helicam::preview

@@ -76,6 +76,9 @@ int run_job_command(const std::string& job_file, const std::string& out_dir, con
   for (const job::OperationSummary& s : result.operations) {
     for (const std::string& f : s.findings) spdlog::warn("{}: {}", s.name, f);
   }
+  for (const job::OperationSummary& s : result.operations) {
+    if (s.input_error) return 2;  // e.g. a pose out of the machine's travel: the job does not fit the machine
+  }
   return result.ok() ? 0 : 4;
 }
 

@@ -1,6 +1,6 @@
 // The helicam program. Data goes to stdout, diagnostics and logs to stderr.
 // Exit status: 0 success, 1 internal error, 2 invalid input or usage, 3 a file could not be read or written,
-// 4 an operation failed its gouge or collision check (its report is written).
+// 4 an operation failed its gouge, collision or simulated-cut check (its reports are written, its G-code is not).
 
 #include <exception>
 

@@ -98,6 +98,7 @@ json summary_json(const OperationSummary& s) {
           {"part", s.part},
           {"ok", s.ok},
           {"error", s.error},
+          {"input_error", s.input_error},
           {"passes", s.passes},
           {"poses", s.poses},
           {"screw_moves", s.screw_moves},
@@ -318,6 +319,7 @@ OperationSummary run_operation(const Job& job, const Operation& op, Checkers& ch
     } catch (const core::InvalidInput& e) {
       // A pose the machine cannot reach is this operation's failure, named in its report.
       s.ok = false;
+      s.input_error = true;
       s.error = "post for " + op.machine.name + ": " + core::format(e.diagnostics().front());
     }
     if (!s.ok) {

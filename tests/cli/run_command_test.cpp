@@ -219,3 +219,16 @@ TEST(PreviewCommand, WithoutADisplayThePngRequestSaysHowToGetOne) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(RunCommand, APoseOutOfTheMachinesTravelIsBadInputAndNoProgramIsWritten) {
+  const fs::path out = fresh_dir("travel");
+  const auto r = run_command(kExe + " run tests/data/run-out-of-travel.toml --out " + out.string(), kSource);
+  EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+  EXPECT_NE(r.out.find("tight-xyzc.toml:22: axes.X.max_mm"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("not clamped"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(out / "cam.ngc"));
+}
+
+}  // namespace

@@ -20,6 +20,7 @@ struct OperationSummary {
   std::string part;                    ///< "wave_generator", "end_face_gear"
   bool ok = false;                     ///< planned, and clean after the operation's gouge response
   std::string error;                   ///< why not, when !ok
+  bool input_error = false;            ///< the failure is bad input (a pose the machine cannot reach), not a check
   int passes = 0;
   int poses = 0;
   int screw_moves = 0;

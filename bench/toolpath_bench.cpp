@@ -10,7 +10,13 @@
 #include "helicam/drive/drive_design.hpp"
 #include "helicam/mesh/tessellate.hpp"
 #include "helicam/surface/part_faces.hpp"
+#include "helicam/post/gcode.hpp"
+#include "helicam/post/machine.hpp"
+#include "helicam/post/moves.hpp"
+#include "helicam/post/program.hpp"
 #include "helicam/toolpath/plan.hpp"
+#include "helicam/verify/positions.hpp"
+#include "helicam/verify/simulation.hpp"
 
 namespace {
 
@@ -124,6 +130,58 @@ void BM_CheckPath(benchmark::State& state) {
   state.SetLabel(o.threads == 1 ? "1 thread, positions/s" : "all threads, positions/s");
 }
 BENCHMARK(BM_CheckPath)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+/// The D2 cam finishing path (R = 3) and a machine, built once.
+struct CamJob {
+  surface::PartFaces part = surface::wave_generator_faces(d2());
+  toolpath::Tool tool = ball(3.0);
+  toolpath::Toolpath path = toolpath::plan_finishing(part, tool, {}).path;
+};
+
+CamJob& cam_job() {
+  static CamJob job;
+  return job;
+}
+
+/// Inverse kinematics, interpolation checks and G-code text for the D2 cam on the 4-axis machine (state.range 0)
+/// and the trunnion (1); items = motion blocks emitted.
+void BM_PostD2Cam(benchmark::State& state) {
+  const CamJob& job = cam_job();
+  const post::Machine machine = post::read_machine(std::string(HELICAM_SOURCE_DIR) + "/postprocessors/" +
+                                                   (state.range(0) == 0 ? "linuxcnc-xyzc" : "linuxcnc-xyzac-trt") +
+                                                   ".toml");
+  const post::MoveList moves = post::to_moves(job.path);
+  std::size_t blocks = 0;
+  for (auto _ : state) {
+    const post::MachineProgram program = post::make_program(moves, machine);
+    benchmark::DoNotOptimize(post::emit_gcode(program, machine).text.size());
+    blocks = static_cast<std::size_t>(program.stats.motion_blocks);
+  }
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * blocks));
+  state.SetLabel(machine.name + ", blocks/s");
+}
+BENCHMARK(BM_PostD2Cam)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+/// Material removal on a 10 mm square of the D2 cam at the default 0.02 mm grid; items = cells of the square
+/// times tool positions that reach it, i.e. stock updates the brute force would do... reported as positions/s.
+void BM_SimulateCamPatch(benchmark::State& state) {
+  const CamJob& job = cam_job();
+  verify::SimulationOptions o;
+  o.region = verify::Region{25.0, 35.0, 5.0, 15.0};
+  o.threads = static_cast<int>(state.range(0));
+  const std::vector<verify::ToolPosition> positions =
+      verify::positions_along(job.path, verify::motion_step_mm(3.0, 1e-4));
+  std::size_t cells = 0;
+  for (auto _ : state) {
+    verify::HeightField stock = verify::make_stock(job.part, o);
+    verify::cut(stock, job.tool, positions, o);
+    cells = stock.z_mm.size();
+  }
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * positions.size()));
+  state.counters["cells"] = static_cast<double>(cells);
+  state.SetLabel(o.threads == 1 ? "1 thread, positions/s" : "all threads, positions/s");
+}
+BENCHMARK(BM_SimulateCamPatch)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

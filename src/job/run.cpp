@@ -209,6 +209,9 @@ void simulate(const Operation& op, const toolpath::Tool& tool, const surface::Pa
   const fs::path vti = staging.file(op.name + ".deviation.vti");
   preview::write_deviation_vti(vti, grid);
   s.files.push_back(vti.filename());
+  const fs::path png = staging.file(op.name + ".deviation.png");
+  preview::write_deviation_png(png, grid, op.check.gouge_tolerance_mm, scallop_limit);
+  s.files.push_back(png.filename());
 }
 
 /// Posts the path for the operation's machine: the program, and the G-code file written to the staging folder.

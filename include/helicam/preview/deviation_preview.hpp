@@ -23,4 +23,10 @@ struct GridValues {
 /// file cannot be written.
 void write_deviation_vti(const std::filesystem::path& path, const GridValues& grid);
 
+/// A top view of the deviation as a colour map, one pixel per grid point (no display needed): gouges blue
+/// (full blue at -gouge_scale_mm), on-surface green, material left yellow to red (full red at
+/// scallop_scale_mm and above), no part white. Written atomically.
+void write_deviation_png(const std::filesystem::path& path, const GridValues& grid, double gouge_scale_mm,
+                         double scallop_scale_mm);
+
 }  // namespace helicam::preview

@@ -232,3 +232,26 @@ TEST(RunCommand, APoseOutOfTheMachinesTravelIsBadInputAndNoProgramIsWritten) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(RunCommand, VerifyD1CamAndGearOnTheFourAxisAndTheTrunnionMachine) {
+  const fs::path out = fresh_dir("verify-machines");
+  const auto r = run_command(kExe + " verify tests/data/verify-machines.toml --out " + out.string(), kSource);
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const auto report = nlohmann::json::parse(slurp(out / "report.json"));
+  ASSERT_EQ(report["operations"].size(), 3u);
+  for (const auto& op : report["operations"]) {
+    EXPECT_TRUE(op["verified"].get<bool>());
+    EXPECT_LE(op["simulated_max_gouge_mm"].get<double>(), 0.5e-3) << op["name"];
+    const auto d = nlohmann::json::parse(slurp(out / (op["name"].get<std::string>() + ".deviation.json")));
+    EXPECT_LE(d["max_scallop_mm"].get<double>(), d["scallop_limit_mm"].get<double>()) << op["name"];
+    EXPECT_EQ(d["uncut_band_cells"].get<int>(), 0) << op["name"];
+  }
+  EXPECT_EQ(report["operations"][1]["machine"], "linuxcnc-xyzac-trt");
+  for (const char* f : {"d1_cam_trt.ngc", "d1_gear_trt.deviation.vti", "d1_gear_trt.deviation.png"}) {
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  }
+}
+
+}  // namespace

@@ -33,7 +33,9 @@ TEST(RunCommand, WritesToolpathsGougeReportsAndTheReport) {
                         "tooth_rear.ngc", "report.json"}) {
     EXPECT_TRUE(fs::exists(out / f)) << f;
   }
-  EXPECT_EQ(std::distance(fs::directory_iterator(out), fs::directory_iterator()), 13);
+  EXPECT_TRUE(fs::exists(out / "preview.vtm"));
+  EXPECT_TRUE(fs::is_directory(out / "preview"));
+  EXPECT_EQ(std::distance(fs::directory_iterator(out), fs::directory_iterator()), 13 + 2);
   // Every program runs through LinuxCNC's own interpreter without an error.
   const fs::path scratch = fresh_dir("rs274");
   fs::create_directories(scratch);
@@ -63,6 +65,8 @@ TEST(RunCommand, WritesToolpathsGougeReportsAndTheReport) {
   // The CSV: a header and one row per pose, as many as the report counts.
   std::ifstream csv(out / "cam.toolpath.csv");
   std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "# helicam toolpath, ball_radius_mm=3, operation=cam, part=wave_generator, tool=ball3");
   std::getline(csv, line);
   EXPECT_EQ(line.rfind("pose,move,screw_angle_rad", 0), 0u);
   int rows = 0;

@@ -13,6 +13,7 @@ helicam_module(surface
   PUBLIC_DEPS helicam::drive
   PRIVATE_DEPS fmt::fmt)
 
+add_subdirectory(toml_reader)
 add_subdirectory(mesh)
 add_subdirectory(cad)
 add_subdirectory(toolpath)
@@ -22,11 +23,11 @@ add_subdirectory(post)
 add_subdirectory(preview)
 
 helicam_module(job
-  SOURCES job/table_reader.cpp job/job_file.cpp job/report_json.cpp job/staging.cpp job/cad_export.cpp
+  SOURCES job/job_file.cpp job/report_json.cpp job/staging.cpp job/cad_export.cpp
           job/toolpath_csv.cpp job/posting.cpp job/run.cpp
   PUBLIC_DEPS helicam::surface helicam::cad helicam::toolpath helicam::collision helicam::verify helicam::post
               helicam::preview nlohmann_json::nlohmann_json
-  PRIVATE_DEPS helicam::mesh tomlplusplus::tomlplusplus fmt::fmt)
+  PRIVATE_DEPS helicam::mesh helicam_toml_reader fmt::fmt)
 target_compile_definitions(helicam_job PRIVATE HELICAM_POSTPROCESSORS_DIR="${PROJECT_SOURCE_DIR}/postprocessors")
 add_executable(helicam cli/main.cpp cli/cmd_design.cpp cli/cmd_cad.cpp cli/cmd_run.cpp cli/cmd_post.cpp)
 target_link_libraries(helicam PRIVATE helicam::job CLI11::CLI11 spdlog::spdlog fmt::fmt)

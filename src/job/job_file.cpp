@@ -12,6 +12,8 @@
 #include "helicam/job/posting.hpp"
 #include "table_reader.hpp"
 
+using helicam::toml_reader::TableReader;
+
 namespace helicam::job {
 
 namespace {
@@ -87,7 +89,7 @@ std::vector<NamedTool> read_tools(const toml::array* tables, std::string_view te
   for (std::size_t i = 0; i < tables->size(); ++i) {
     const toml::table* table = (*tables)[i].as_table();
     if (!table) continue;  // a TOML array of tables only holds tables
-    TableReader t(*table, fmt::format("tool[{}]", i), text, source);
+    TableReader t(*table, fmt::format("tool[{}]", i), text, source, problems);
     t.reject_unknown({"name", "radius_mm", "flute_length_mm", "taper_angle_deg", "neck_radius_mm", "neck_length_mm",
                       "shank_radius_mm", "shank_length_mm", "holder"});
     NamedTool named;
@@ -111,14 +113,13 @@ std::vector<NamedTool> read_tools(const toml::array* tables, std::string_view te
       } else {
         tool.holder.clear();
         for (std::size_t k = 0; k < pieces->size(); ++k) {
-          TableReader h(*(*pieces)[k].as_table(), fmt::format("tool[{}].holder[{}]", i, k), text, source);
+          TableReader h(*(*pieces)[k].as_table(), fmt::format("tool[{}].holder[{}]", i, k), text, source, problems);
           h.reject_unknown({"length_mm", "radius_bottom_mm", "radius_top_mm"});
           toolpath::HolderSegment seg;
           seg.length_mm = h.number("length_mm", "mm").value_or(seg.length_mm);
           seg.radius_bottom_mm = h.number("radius_bottom_mm", "mm").value_or(seg.radius_bottom_mm);
           seg.radius_top_mm = h.number("radius_top_mm", "mm").value_or(seg.radius_top_mm);
           tool.holder.push_back(seg);
-          problems.insert(problems.end(), h.problems().begin(), h.problems().end());
         }
       }
     }
@@ -132,7 +133,6 @@ std::vector<NamedTool> read_tools(const toml::array* tables, std::string_view te
         t.reject("name", fmt::format("another [[tool]] is already called \"{}\"; names must be unique", named.name));
       }
     }
-    problems.insert(problems.end(), t.problems().begin(), t.problems().end());
     tools.push_back(std::move(named));
   }
   return tools;
@@ -155,7 +155,7 @@ std::vector<Operation> read_operations(const toml::array* tables, const Job& job
   for (std::size_t i = 0; i < tables->size(); ++i) {
     const toml::table* table = (*tables)[i].as_table();
     if (!table) continue;
-    TableReader t(*table, fmt::format("operation[{}]", i), text, source);
+    TableReader t(*table, fmt::format("operation[{}]", i), text, source, problems);
     t.reject_unknown({"name", "part", "tool", "strategy", "ordering", "flanks", "scallop_mm", "chord_tolerance_mm",
                       "pencil_passes", "r_min_mm", "r_max_mm", "axis", "lead_deg", "tilt_deg", "max_axis_step_deg",
                       "rapids", "clearance_mm", "retract_mm", "lead_radius_mm", "feed_mm_per_min",
@@ -313,7 +313,6 @@ std::vector<Operation> read_operations(const toml::array* tables, const Job& job
                                      first.empty() ? "its ball is too large for the roots" : first));
       }
     }
-    problems.insert(problems.end(), t.problems().begin(), t.problems().end());
     ops.push_back(std::move(op));
   }
   return ops;
@@ -355,15 +354,14 @@ Job parse_job(std::string_view text, const std::string& source) {
     throw core::InvalidInput(std::move(problems));
   }
 
-  TableReader design_reader(*design_table, "design", text, source);
+  TableReader design_reader(*design_table, "design", text, source, problems);
   const drive::DesignSpec spec = read_design(design_reader);
   const drive::DesignResult result = drive::make_design(spec);
   design_reader.add_located(result.problems);
-  problems.insert(problems.end(), design_reader.problems().begin(), design_reader.problems().end());
 
   static const toml::table no_parts;
   const toml::table* parts_table = root["parts"].as_table();
-  TableReader parts_reader(parts_table ? *parts_table : no_parts, "parts", text, source);
+  TableReader parts_reader(parts_table ? *parts_table : no_parts, "parts", text, source, problems);
   cad::CarrierOptions carrier;
   const surface::PartBodyOptions parts = read_parts(parts_reader, carrier);
   if (result.design) {
@@ -381,11 +379,10 @@ Job parse_job(std::string_view text, const std::string& source) {
     }
     parts_reader.add_located(carrier_problems);
   }
-  problems.insert(problems.end(), parts_reader.problems().begin(), parts_reader.problems().end());
 
   Job job{source, result.design.value_or(drive::DriveDesign{}), parts, carrier, {}, {}};
   job.tools = read_tools(root["tool"].as_array(), text, source, problems);
-  if (result.design && parts_reader.problems().empty()) {
+  if (result.design && !parts_reader.any_problem()) {
     job.operations = read_operations(root["operation"].as_array(), job, text, source, problems);
   }
   if (!problems.empty() || !result.design) throw core::InvalidInput(std::move(problems));

@@ -2,4 +2,4 @@
 helicam_module(post
   SOURCES moves.cpp machine.cpp kinematics.cpp program.cpp gcode.cpp
   PUBLIC_DEPS helicam::toolpath helicam::core
-  PRIVATE_DEPS tomlplusplus::tomlplusplus fmt::fmt)
+  PRIVATE_DEPS helicam_toml_reader fmt::fmt)

@@ -12,6 +12,8 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include "table_reader.hpp"
+
 #include "helicam/core/error.hpp"
 
 namespace helicam::post {
@@ -20,152 +22,7 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-std::string joined(const std::vector<std::string>& items) {
-  std::string out;
-  for (const auto& item : items) out += (out.empty() ? "" : ", ") + item;
-  return out;
-}
-
-/// Reads the keys of one table with their types; every problem becomes a located diagnostic (the same
-/// approach as the job file reader).
-class Reader {
- public:
-  Reader(const toml::table& table, std::string name, std::string_view text, std::string source,
-         std::vector<core::Diagnostic>& problems, std::map<std::string, int>& lines)
-      : table_(table), name_(std::move(name)), text_(text), source_(std::move(source)), problems_(problems) {
-    for (const auto& [key, node] : table_) lines[name_ + "." + std::string(key.str())] = static_cast<int>(node.source().begin.line);
-    lines[name_] = static_cast<int>(table_.source().begin.line);
-  }
-
-  void reject_unknown(const std::vector<std::string>& known) {
-    for (const auto& [key, node] : table_) {
-      if (std::find(known.begin(), known.end(), key.str()) == known.end()) {
-        problem(std::string(key.str()), node, fmt::format("unknown key in [{}]; allowed keys: {}", name_, joined(known)));
-      }
-    }
-  }
-  void require(const char* key, const char* what) {
-    if (table_.get(key)) return;
-    core::Diagnostic d;
-    d.file = source_;
-    d.key = name_ + "." + key;
-    d.line = static_cast<int>(table_.source().begin.line);
-    d.message = fmt::format("missing: required in [{}] ({})", name_, what);
-    problems_.push_back(std::move(d));
-  }
-  std::optional<double> number(const char* key, const char* what) {
-    const toml::node* node = table_.get(key);
-    if (!node) return std::nullopt;
-    if (!node->is_number()) {
-      problem(key, *node, fmt::format("must be a number ({})", what));
-      return std::nullopt;
-    }
-    return node->value<double>();
-  }
-  std::optional<int> integer(const char* key, const char* what) {
-    const toml::node* node = table_.get(key);
-    if (!node) return std::nullopt;
-    const auto v = node->value_exact<int64_t>();
-    if (!v || *v < -1'000'000 || *v > 1'000'000) {
-      problem(key, *node, fmt::format("must be an integer with |value| <= 1000000 ({})", what));
-      return std::nullopt;
-    }
-    return static_cast<int>(*v);
-  }
-  std::optional<bool> boolean(const char* key, const char* what) {
-    const toml::node* node = table_.get(key);
-    if (!node) return std::nullopt;
-    if (const auto v = node->value_exact<bool>()) return v;
-    problem(key, *node, fmt::format("must be true or false ({})", what));
-    return std::nullopt;
-  }
-  std::optional<std::string> text(const char* key, const char* what) {
-    const toml::node* node = table_.get(key);
-    if (!node) return std::nullopt;
-    if (auto v = node->value_exact<std::string>()) return v;
-    problem(key, *node, fmt::format("must be a string ({})", what));
-    return std::nullopt;
-  }
-  std::optional<std::string> choice(const char* key, const std::vector<std::string>& allowed) {
-    const toml::node* node = table_.get(key);
-    if (!node) return std::nullopt;
-    const auto v = node->value_exact<std::string>();
-    if (v && std::find(allowed.begin(), allowed.end(), *v) != allowed.end()) return v;
-    std::vector<std::string> quoted;
-    for (const auto& a : allowed) quoted.push_back("\"" + a + "\"");
-    problem(key, *node, fmt::format("must be one of the strings {}", joined(quoted)));
-    return std::nullopt;
-  }
-  std::optional<Eigen::Vector3d> vector3(const char* key, const char* what) {
-    const toml::node* node = table_.get(key);
-    if (!node) return std::nullopt;
-    const toml::array* a = node->as_array();
-    if (!a || a->size() != 3 || !std::all_of(a->begin(), a->end(), [](const toml::node& n) { return n.is_number(); })) {
-      problem(key, *node, fmt::format("must be an array of three numbers ({})", what));
-      return std::nullopt;
-    }
-    return Eigen::Vector3d((*a)[0].value<double>().value(), (*a)[1].value<double>().value(), (*a)[2].value<double>().value());
-  }
-  std::optional<std::vector<std::string>> strings(const char* key, const char* what) {
-    const toml::node* node = table_.get(key);
-    if (!node) return std::nullopt;
-    const toml::array* a = node->as_array();
-    if (!a || !std::all_of(a->begin(), a->end(), [](const toml::node& n) { return n.is_string(); })) {
-      problem(key, *node, fmt::format("must be an array of strings ({})", what));
-      return std::nullopt;
-    }
-    std::vector<std::string> out;
-    for (const auto& n : *a) out.push_back(*n.value<std::string>());
-    return out;
-  }
-  const toml::table* subtable(const char* key) {
-    const toml::node* node = table_.get(key);
-    if (!node) return nullptr;
-    if (const toml::table* t = node->as_table()) return t;
-    problem(key, *node, "must be a table");
-    return nullptr;
-  }
-  /// A problem with the value at key (present).
-  void reject(const char* key, std::string message) { problem(key, *table_.get(key), std::move(message)); }
-  bool has(const char* key) const { return table_.get(key) != nullptr; }
-  const std::string& name() const { return name_; }
-
- private:
-  void problem(const std::string& key, const toml::node& node, std::string message) {
-    core::Diagnostic d;
-    d.file = source_;
-    d.key = name_ + "." + key;
-    d.line = static_cast<int>(node.source().begin.line);
-    d.column = static_cast<int>(node.source().begin.column);
-    d.value = as_written(node);
-    d.message = std::move(message);
-    problems_.push_back(std::move(d));
-  }
-  std::string as_written(const toml::node& node) const {
-    const toml::source_region& where = node.source();
-    if (where.begin.line == where.end.line && where.end.column > where.begin.column) {
-      std::size_t start = 0;
-      for (toml::source_index line = 1; line < where.begin.line && start != std::string_view::npos; ++line) {
-        start = text_.find('\n', start);
-        if (start != std::string_view::npos) ++start;
-      }
-      if (start != std::string_view::npos) {
-        const std::string_view line_text = text_.substr(start, text_.find('\n', start) - start);
-        const std::size_t from = where.begin.column - 1;
-        if (from < line_text.size()) return std::string(line_text.substr(from, where.end.column - where.begin.column));
-      }
-    }
-    std::ostringstream out;
-    node.visit([&out](const auto& v) { out << v; });
-    return out.str();
-  }
-
-  const toml::table& table_;
-  std::string name_;
-  std::string_view text_;
-  std::string source_;
-  std::vector<core::Diagnostic>& problems_;
-};
+using Reader = toml_reader::TableReader;
 
 void read_dialect(Reader& r, Dialect& d, std::string_view text, const std::string& source,
                   std::vector<core::Diagnostic>& problems, std::map<std::string, int>& lines, const toml::table& table) {
@@ -202,7 +59,7 @@ void read_dialect(Reader& r, Dialect& d, std::string_view text, const std::strin
     if (auto v = r.text(key, "block text")) *target = *v;
   }
   if (const toml::table* dec = r.subtable("decimals")) {
-    Reader dr(*dec, r.name() + ".decimals", text, source, problems, lines);
+    Reader dr(*dec, r.name() + ".decimals", text, source, problems, &lines);
     const std::vector<std::string> letters = {"X", "Y", "Z", "A", "B", "C", "F"};
     dr.reject_unknown(letters);
     for (const auto& l : letters) {
@@ -269,7 +126,7 @@ Machine parse_machine(std::string_view text, const std::string& source) {
   };
 
   if (const toml::table* t = table_of("machine")) {
-    Reader r(*t, "machine", text, source, problems, m.key_lines);
+    Reader r(*t, "machine", text, source, problems, &m.key_lines);
     r.reject_unknown({"name", "description", "interpolation", "tool_direction", "tool_length", "work_offset_mm",
                       "work_offset_code", "safe_z_mm"});
     r.require("name", "machine + controller name");
@@ -288,14 +145,14 @@ Machine parse_machine(std::string_view text, const std::string& source) {
   }
 
   if (const toml::table* t = table_of("axes")) {
-    Reader r(*t, "axes", text, source, problems, m.key_lines);
+    Reader r(*t, "axes", text, source, problems, &m.key_lines);
     r.reject_unknown({"X", "Y", "Z"});
     for (std::size_t i = 0; i < 3; ++i) {
       const char name[2] = {"XYZ"[i], 0};
       r.require(name, "linear axis table");
       const toml::table* at = r.subtable(name);
       if (!at) continue;
-      Reader ar(*at, std::string("axes.") + name, text, source, problems, m.key_lines);
+      Reader ar(*at, std::string("axes.") + name, text, source, problems, &m.key_lines);
       ar.reject_unknown({"min_mm", "max_mm", "max_feed_mm_per_min"});
       ar.require("min_mm", "lower limit [mm]");
       ar.require("max_mm", "upper limit [mm]");
@@ -335,7 +192,7 @@ Machine parse_machine(std::string_view text, const std::string& source) {
         const toml::table& rt = *(*arr)[i].as_table();
         std::string label = fmt::format("rotary[{}]", i);
         if (const auto l = rt["letter"].value_exact<std::string>(); l && l->size() == 1) label = "rotary." + *l;
-        Reader r(rt, label, text, source, problems, m.key_lines);
+        Reader r(rt, label, text, source, problems, &m.key_lines);
         r.reject_unknown({"letter", "on", "direction", "pivot_mm", "sign", "min_deg", "max_deg", "wraps", "max_feed_deg_per_min"});
         for (const char* k : {"letter", "on", "direction", "pivot_mm", "min_deg", "max_deg"}) r.require(k, "rotary axis");
         RotaryAxis a;
@@ -377,7 +234,7 @@ Machine parse_machine(std::string_view text, const std::string& source) {
   }
 
   if (const toml::table* t = table_of("dialect")) {
-    Reader r(*t, "dialect", text, source, problems, m.key_lines);
+    Reader r(*t, "dialect", text, source, problems, &m.key_lines);
     read_dialect(r, m.dialect, text, source, problems, m.key_lines, *t);
   }
   if (!problems.empty()) throw core::InvalidInput(std::move(problems));

@@ -5,7 +5,7 @@
 
 #include <fmt/format.h>
 
-namespace helicam::job {
+namespace helicam::toml_reader {
 
 namespace {
 
@@ -20,8 +20,49 @@ std::string joined(const std::vector<std::string>& items, const char* separator,
 
 }  // namespace
 
-TableReader::TableReader(const toml::table& table, std::string name, std::string_view text, std::string source)
-    : table_(table), name_(std::move(name)), text_(text), source_(std::move(source)) {}
+TableReader::TableReader(const toml::table& table, std::string name, std::string_view text, std::string source,
+                         std::vector<core::Diagnostic>& sink, std::map<std::string, int>* lines)
+    : table_(table), name_(std::move(name)), text_(text), source_(std::move(source)), problems_(sink) {
+  if (lines) {
+    for (const auto& [key, node] : table_) (*lines)[name_ + "." + std::string(key.str())] = static_cast<int>(node.source().begin.line);
+    (*lines)[name_] = static_cast<int>(table_.source().begin.line);
+  }
+}
+
+std::optional<Eigen::Vector3d> TableReader::vector3(const char* key, const char* what) {
+  const toml::node* node = table_.get(key);
+  if (!node) return std::nullopt;
+  const toml::array* a = node->as_array();
+  if (!a || a->size() != 3 || !std::all_of(a->begin(), a->end(), [](const toml::node& n) { return n.is_number(); })) {
+    problem(key, *node, fmt::format("must be an array of three numbers ({})", what));
+    failed_.insert(key);
+    return std::nullopt;
+  }
+  return Eigen::Vector3d((*a)[0].value<double>().value(), (*a)[1].value<double>().value(), (*a)[2].value<double>().value());
+}
+
+std::optional<std::vector<std::string>> TableReader::strings(const char* key, const char* what) {
+  const toml::node* node = table_.get(key);
+  if (!node) return std::nullopt;
+  const toml::array* a = node->as_array();
+  if (!a || !std::all_of(a->begin(), a->end(), [](const toml::node& n) { return n.is_string(); })) {
+    problem(key, *node, fmt::format("must be an array of strings ({})", what));
+    failed_.insert(key);
+    return std::nullopt;
+  }
+  std::vector<std::string> out;
+  for (const auto& n : *a) out.push_back(*n.value<std::string>());
+  return out;
+}
+
+const toml::table* TableReader::subtable(const char* key) {
+  const toml::node* node = table_.get(key);
+  if (!node) return nullptr;
+  if (const toml::table* t = node->as_table()) return t;
+  problem(key, *node, "must be a table");
+  failed_.insert(key);
+  return nullptr;
+}
 
 void TableReader::reject_unknown(const std::vector<std::string>& known) {
   for (const auto& [key, node] : table_) {
@@ -89,6 +130,7 @@ void TableReader::require(const char* key, const char* what) {
   d.line = static_cast<int>(table_.source().begin.line);
   d.message = fmt::format("missing: required in [{}] ({})", name_, what);
   problems_.push_back(std::move(d));
+  ++reported_;
   failed_.insert(key);
 }
 
@@ -117,7 +159,9 @@ core::Diagnostic TableReader::locate(core::Diagnostic d) const {
 
 void TableReader::add_located(const std::vector<core::Diagnostic>& problems) {
   for (const auto& p : problems) {
-    if (!failed(p.key)) problems_.push_back(locate(p));
+    if (failed(p.key)) continue;
+    problems_.push_back(locate(p));
+    ++reported_;
   }
 }
 
@@ -130,6 +174,7 @@ void TableReader::problem(const std::string& key, const toml::node& node, std::s
   d.value = as_written(node);
   d.message = std::move(message);
   problems_.push_back(std::move(d));
+  ++reported_;
 }
 
 std::string TableReader::as_written(const toml::node& node) const {
@@ -152,4 +197,4 @@ std::string TableReader::as_written(const toml::node& node) const {
   return out.str();
 }
 
-}  // namespace helicam::job
+}  // namespace helicam::toml_reader

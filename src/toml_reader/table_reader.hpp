@@ -1,7 +1,8 @@
 #pragma once
 // Reads the keys of one TOML table with their types, collecting every problem as a located diagnostic.
-// Internal to the job module (toml++ stays inside it).
+// Internal library of the modules that read TOML files (job files, machine files); toml++ stays inside them.
 
+#include <map>
 #include <optional>
 #include <set>
 #include <string>
@@ -10,14 +11,18 @@
 
 #include <toml++/toml.h>
 
+#include <Eigen/Core>
+
 #include "helicam/core/error.hpp"
 
-namespace helicam::job {
+namespace helicam::toml_reader {
 
 class TableReader {
  public:
-  /// `name` is the table's dotted name in diagnostics ("design", "parts").
-  TableReader(const toml::table& table, std::string name, std::string_view text, std::string source);
+  /// `name` is the table's dotted name in diagnostics ("design", "axes.X"). Problems are appended to `sink`;
+  /// when `lines` is given, the line of every key ("<name>.<key>") and of the table ("<name>") is recorded there.
+  TableReader(const toml::table& table, std::string name, std::string_view text, std::string source,
+              std::vector<core::Diagnostic>& sink, std::map<std::string, int>* lines = nullptr);
 
   /// Reports every key not in `known` as unknown, listing the allowed ones.
   void reject_unknown(const std::vector<std::string>& known);
@@ -29,6 +34,13 @@ class TableReader {
   std::optional<bool> boolean(const char* key, const char* what);
   /// A string at `key`, empty when absent or not a string.
   std::optional<std::string> text(const char* key, const char* what);
+  /// An array of three numbers at `key`, empty when absent or malformed.
+  std::optional<Eigen::Vector3d> vector3(const char* key, const char* what);
+  /// An array of strings at `key`, empty when absent or malformed.
+  std::optional<std::vector<std::string>> strings(const char* key, const char* what);
+  /// The table at `key`, nullptr when absent or not a table (then reported).
+  const toml::table* subtable(const char* key);
+  bool has(const char* key) const { return table_.get(key) != nullptr; }
   /// The string at `key`, which must be one of `allowed`; empty when absent or malformed.
   std::optional<std::string> choice(const char* key, const std::vector<std::string>& allowed);
 
@@ -39,7 +51,8 @@ class TableReader {
   bool failed(const std::string& key) const { return failed_.contains(key); }
   /// Validator problems located and appended, except those on keys that already failed to read.
   void add_located(const std::vector<core::Diagnostic>& problems);
-  std::vector<core::Diagnostic>& problems() { return problems_; }
+  /// Whether this reader has reported any problem.
+  bool any_problem() const { return reported_ > 0; }
   /// Reports a problem with the value at `key` of this table (which must be present).
   void reject(const char* key, std::string message);
   /// Reports a missing required key at the table's line.
@@ -54,8 +67,9 @@ class TableReader {
   std::string name_;
   std::string_view text_;
   std::string source_;
-  std::vector<core::Diagnostic> problems_;
+  std::vector<core::Diagnostic>& problems_;
   std::set<std::string> failed_;
+  int reported_ = 0;
 };
 
-}  // namespace helicam::job
+}  // namespace helicam::toml_reader

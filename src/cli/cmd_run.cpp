@@ -112,7 +112,7 @@ int run_preview(const RunOptions& options) {
 
 CLI::App* add_run_command(CLI::App& app, RunOptions& options) {
   CLI::App* cmd = app.add_subcommand(
-      "run", "Plan, check and write every operation of a job: DIR/<op>.toolpath.csv, <op>.gouge.json, report.json");
+      "run", "Plan, check and post every operation: DIR/<op>.ngc (machine extension), <op>.toolpath.csv, <op>.gouge.json, preview.vtm, report.json");
   add_common(cmd, options);
   return cmd;
 }

@@ -66,6 +66,34 @@ double lowest_on_piece(const Piece& c, double x, double y) {
   return lo <= hi ? c.p0.z() + lo : std::numeric_limits<double>::infinity();
 }
 
+/// Lowest z any point of the piece can have above the rectangle [x0, x1] x [y0, y1], or +inf when no point of
+/// it lies above the rectangle: a piece point is within rho of an axis point, so its xy lies within rho of the
+/// axis' projection, and it is at most rho sin(tilt) below that axis point; the axis rises along the piece.
+double lowest_over(const Piece& c, double x0, double x1, double y0, double y1) {
+  const double ex0 = x0 - c.rho, ex1 = x1 + c.rho, ey0 = y0 - c.rho, ey1 = y1 + c.rho;
+  const double dx = c.length * c.a.x();
+  const double dy = c.length * c.a.y();
+  double t0 = 0.0, t1 = 1.0;  // Liang-Barsky clip of the projected axis against the grown rectangle
+  const auto clip = [&](double p, double q) {
+    if (std::abs(p) < 1e-15) return q >= 0.0;
+    const double r = q / p;
+    if (p < 0.0) {
+      if (r > t1) return false;
+      t0 = std::max(t0, r);
+    } else {
+      if (r < t0) return false;
+      t1 = std::min(t1, r);
+    }
+    return true;
+  };
+  if (!clip(-dx, c.p0.x() - ex0) || !clip(dx, ex1 - c.p0.x()) || !clip(-dy, c.p0.y() - ey0) ||
+      !clip(dy, ey1 - c.p0.y()) || t0 > t1) {
+    return std::numeric_limits<double>::infinity();
+  }
+  const double sideways = c.rho * std::sqrt(std::max(0.0, 1.0 - c.a.z() * c.a.z()));
+  return c.p0.z() + t0 * c.length * c.a.z() - sideways;
+}
+
 }  // namespace
 
 double motion_step_mm(double ball_radius_mm, double max_error_mm) { return std::sqrt(8.0 * ball_radius_mm * max_error_mm); }
@@ -154,6 +182,7 @@ void cut(HeightField& f, const toolpath::Tool& tool, const std::vector<ToolPosit
     const int ty0 = static_cast<int>(band) * tiles_y / bands;
     const int ty1 = static_cast<int>(band + 1) * tiles_y / bands;
     std::vector<Piece> pieces;
+    std::vector<const Piece*> active;  // the pieces that can reach below the stock of the current tile
     for (const ToolPosition& pos : positions) {
       const Eigen::Vector3d a = pos.axis.normalized();
       const Eigen::Vector3d tip = pos.center_mm - R * a;
@@ -188,7 +217,12 @@ void cut(HeightField& f, const toolpath::Tool& tool, const std::vector<ToolPosit
           const double dy = std::max({0.0, y_lo - cy, cy - (y_lo + kTile * f.cell_mm)});
           const double d2 = dx * dx + dy * dy;
           double low = d2 < R * R ? pos.center_mm.z() - std::sqrt(R * R - d2) : std::numeric_limits<double>::infinity();
-          for (const Piece& p : pieces) low = std::min(low, p.z_low);
+          active.clear();
+          for (const Piece& p : pieces) {
+            const double over = lowest_over(p, x_lo, x_lo + kTile * f.cell_mm, y_lo, y_lo + kTile * f.cell_mm);
+            if (over < tmax) active.push_back(&p);
+            low = std::min(low, over);
+          }
           if (!(low < tmax)) continue;
           double new_max = -std::numeric_limits<double>::infinity();
           const int ix1 = std::min(f.nx, (tx + 1) * kTile);
@@ -201,8 +235,8 @@ void cut(HeightField& f, const toolpath::Tool& tool, const std::vector<ToolPosit
               const double y = f.y0_mm + iy * f.cell_mm;
               const double e2 = (x - cx) * (x - cx) + (y - cy) * (y - cy);
               if (e2 < R * R) z = std::min(z, pos.center_mm.z() - std::sqrt(R * R - e2));
-              for (const Piece& p : pieces) {
-                if (p.z_low < z) z = std::min(z, lowest_on_piece(p, x, y));
+              for (const Piece* p : active) {
+                if (p->z_low < z) z = std::min(z, lowest_on_piece(*p, x, y));
               }
               new_max = std::max(new_max, z);
             }

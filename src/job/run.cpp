@@ -169,7 +169,7 @@ void simulate(const Operation& op, const toolpath::Tool& tool, const surface::Pa
   const double r1 = op.plan.r_max_mm.value_or(part.r_outer_mm);
   const std::vector<verify::CellRegion> band =
       verify::reachable_band(stock, part, R, toolpath::selected_flanks(part, op.plan.flanks), r0, r1);
-  const verify::DeviationReport d = verify::deviation(stock, op.simulation, band);
+  const verify::DeviationReport d = verify::deviation(stock, op.simulation, band, &part);
   s.verified = true;
   s.sim_max_gouge_mm = d.max_gouge_mm;
   s.sim_max_scallop_mm = d.max_scallop_mm;

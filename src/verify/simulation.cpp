@@ -248,7 +248,8 @@ void cut(HeightField& f, const toolpath::Tool& tool, const std::vector<ToolPosit
   });
 }
 
-DeviationReport deviation(const HeightField& f, const SimulationOptions& o, const std::vector<CellRegion>& regions) {
+DeviationReport deviation(const HeightField& f, const SimulationOptions& o, const std::vector<CellRegion>& regions,
+                          const surface::PartFaces* part) {
   DeviationReport r;
   r.deviation_mm.assign(f.z_mm.size(), std::numeric_limits<float>::quiet_NaN());
   double sum = 0.0;
@@ -257,7 +258,20 @@ DeviationReport deviation(const HeightField& f, const SimulationOptions& o, cons
     if (std::isnan(f.z_mm[i])) continue;
     const CellRegion region = regions.empty() ? CellRegion::Band : regions[i];
     if (region == CellRegion::Ignored) continue;
-    const double d = (f.z_mm[i] - f.design_z_mm[i]) * f.normal_z[i];
+    double d = (f.z_mm[i] - f.design_z_mm[i]) * f.normal_z[i];
+    if (d < 0.0 && part && f.flank[i] >= 0) {
+      // Inside the material: the exact distance to the nearest face around the cell.
+      const Eigen::Vector2d c = f.center_of(static_cast<int>(i % f.nx), static_cast<int>(i / f.nx));
+      const Eigen::Vector3d p(c.x(), c.y(), f.z_mm[i]);
+      const int n = static_cast<int>(part->flanks.size());
+      double nearest = -d;
+      for (const int k : {f.flank[i] - 1, f.flank[i], f.flank[i] + 1}) {
+        const int kk = part->full_turn ? (k + n) % n : k;
+        if (kk < 0 || kk >= n) continue;
+        nearest = std::min(nearest, part->flanks[static_cast<std::size_t>(kk)].surface.closest_point(p).distance_mm);
+      }
+      d = -nearest;
+    }
     r.deviation_mm[i] = static_cast<float>(d);
     ++r.cells;
     const bool uncut = f.z_mm[i] >= f.design_z_mm[i] + o.stock_allowance_mm;

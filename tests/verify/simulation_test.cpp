@@ -72,6 +72,8 @@ TEST(Simulation, APlungeFiveMicronsBelowAFlankIsAFiveMicronGouge) {
   cut(stock, ball(R), p, o);
   const DeviationReport r = deviation(stock, o);
   EXPECT_NEAR(r.max_gouge_mm, 0.005, 0.0005);
+  // Measured exactly on the faces, the same gouge.
+  EXPECT_NEAR(deviation(stock, o, {}, &cam).max_gouge_mm, 0.005, 0.0005);
   const double phi = std::atan2(r.worst_gouge_xy.y(), r.worst_gouge_xy.x());
   EXPECT_GT(phi, 0.535);
   EXPECT_LT(phi, 0.565);

@@ -86,7 +86,10 @@ enum class CellRegion : std::uint8_t {
 };
 
 /// Per cell its region (the caller derives it, e.g. verify::reachable_band). Empty: every cell is Band.
+/// With the part given, a cell cut below the design is measured exactly: the distance from the simulated point
+/// to the nearest of the flank under it and its two neighbours (near a convex crest the vertical depth times
+/// one flank's normal would overstate it).
 DeviationReport deviation(const HeightField& simulated, const SimulationOptions& options,
-                          const std::vector<CellRegion>& regions = {});
+                          const std::vector<CellRegion>& regions = {}, const surface::PartFaces* part = nullptr);
 
 }  // namespace helicam::verify

@@ -1,11 +1,17 @@
 # One test program per module; tests mirror the headers they test.
+# LOCK names a resource the suite's tests must not share with other tests running at the same time (ctest -j):
+# "rs274" for every test that runs LinuxCNC's interpreter, which crashes when two instances run at once.
 function(helicam_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(T "" "LOCK" "SOURCES;DEPS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_DEPS} GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE HELICAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   helicam_warnings(${name})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  if(T_LOCK)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES RESOURCE_LOCK ${T_LOCK})
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
 
 helicam_test(core_tests
@@ -21,6 +27,7 @@ helicam_test(job_tests
   SOURCES job/job_file_test.cpp job/report_json_test.cpp
   DEPS helicam::job)
 helicam_test(cli_tests
+  LOCK rs274
   SOURCES cli/design_command_test.cpp cli/cad_command_test.cpp cli/run_command_test.cpp
   DEPS nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_tests PRIVATE HELICAM_EXE="$<TARGET_FILE:helicam>")

@@ -142,7 +142,7 @@ class Checkers {
     }
     return *slot;
   }
-  /// The parts' meshes, in the order they were first needed... by kind.
+  /// The meshes of the parts checked so far, by part kind.
   const std::map<surface::PartKind, mesh::TessellationResult>& meshes() const { return meshes_; }
 
  private:

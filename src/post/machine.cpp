@@ -25,7 +25,7 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 using Reader = toml_reader::TableReader;
 
 void read_dialect(Reader& r, Dialect& d, std::string_view text, const std::string& source,
-                  std::vector<core::Diagnostic>& problems, std::map<std::string, int>& lines, const toml::table& table) {
+                  std::vector<core::Diagnostic>& problems, std::map<std::string, int>& lines) {
   r.reject_unknown({"name", "extension", "decimals", "modal", "line_numbers", "line_prefix", "line_start", "line_step",
                     "comment", "explicit_plus", "spaces", "program_start", "program_end", "rapid", "linear",
                     "rapid_feed_word", "inverse_time_on", "units_per_minute_on", "feed_mode", "tool_change",
@@ -69,7 +69,6 @@ void read_dialect(Reader& r, Dialect& d, std::string_view text, const std::strin
       }
     }
   }
-  (void)table;
 }
 
 }  // namespace
@@ -235,7 +234,7 @@ Machine parse_machine(std::string_view text, const std::string& source) {
 
   if (const toml::table* t = table_of("dialect")) {
     Reader r(*t, "dialect", text, source, problems, &m.key_lines);
-    read_dialect(r, m.dialect, text, source, problems, m.key_lines, *t);
+    read_dialect(r, m.dialect, text, source, problems, m.key_lines);
   }
   if (!problems.empty()) throw core::InvalidInput(std::move(problems));
   return m;

@@ -3,7 +3,8 @@
 # Idempotent: when every package is already installed it returns in about a second.
 # Usage: scripts/setup.sh
 # Besides the libraries it installs the outside programs the tests validate against:
-# FreeCAD's freecadcmd (STEP) and LinuxCNC's rs274 (G-code).
+# FreeCAD's freecadcmd (STEP) and LinuxCNC's rs274 (G-code), and Slurm with munge for the job array test
+# (tests/slurm runs its own daemons on localhost, with its own configuration; it does not use the system services).
 set -euo pipefail
 
 packages=(
@@ -13,6 +14,7 @@ packages=(
   libfmt-dev libspdlog-dev libtomlplusplus-dev nlohmann-json3-dev libcli11-dev libtbb-dev
   xvfb xauth python3
   freecad-python3 linuxcnc-uspace
+  slurmctld slurmd slurm-client munge
 )
 
 missing=()

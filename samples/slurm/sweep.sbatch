@@ -17,6 +17,7 @@
 #   SWEEPS   sweeps KEY=START:STOP:STEP, separated by spaces (may be empty)
 #   OUT      output folder, on a file system every node sees (default: ./sweep)
 #   HELICAM_BATCH_ARGS  further arguments for helicam batch (e.g. "--jobs 2")
+#   SHARD_COUNT  N, when the array is not 1-N (rerunning some shards: SHARD_COUNT=8 sbatch --array=3,5 ...)
 # Each task uses the CPUs Slurm gives it (--cpus-per-task) as helicam's threads.
 #SBATCH --job-name=helicam-sweep
 #SBATCH --array=1-4
@@ -34,10 +35,13 @@ if [[ -z ${SLURM_ARRAY_TASK_ID-} ]]; then
   exit 2
 fi
 K=$SLURM_ARRAY_TASK_ID
-N=$SLURM_ARRAY_TASK_COUNT
-if [[ $SLURM_ARRAY_TASK_MIN -ne 1 || $SLURM_ARRAY_TASK_MAX -ne $N ]]; then
+if [[ -n ${SHARD_COUNT-} ]]; then
+  N=$SHARD_COUNT # rerunning some shards of an N-task sweep, e.g. SHARD_COUNT=8 sbatch --array=3,5 ...
+elif [[ $SLURM_ARRAY_TASK_MIN -eq 1 && $SLURM_ARRAY_TASK_MAX -eq $SLURM_ARRAY_TASK_COUNT ]]; then
+  N=$SLURM_ARRAY_TASK_COUNT
+else
   echo "sweep.sbatch: the array must be 1-N without gaps (got $SLURM_ARRAY_TASK_MIN-$SLURM_ARRAY_TASK_MAX," \
-    "$N tasks)" >&2
+    "$SLURM_ARRAY_TASK_COUNT tasks), or SHARD_COUNT must give N" >&2
   exit 2
 fi
 

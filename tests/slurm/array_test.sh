@@ -2,7 +2,7 @@
 # Runs a helicam sweep as a real Slurm job array on a one-node cluster on localhost, and checks that the
 # merged summary equals the summary of the same batch run locally in one piece.
 #
-# Usage: tests/slurm/array_test.sh HELICAM [SOURCE_DIR]
+# Usage: tests/slurm/array_test.sh HELICAM [SOURCE_DIR]   (exit 0 passed, 77 skipped: not root, else failed)
 #   HELICAM     the helicam executable
 #   SOURCE_DIR  the repository (default: two levels above this script)
 # Environment: HELICAM_SLURM_KEEP=1 keeps the temporary folder (configuration, logs, outputs).
@@ -45,13 +45,16 @@ blocked() {
 [[ -x $helicam ]] || fail "no helicam executable at $helicam"
 [[ -f $job_file ]] || fail "no job file $job_file"
 [[ -f $sbatch_script ]] || fail "no sbatch script $sbatch_script"
+python=$(command -v /usr/bin/python3 python3 | head -n 1) || fail "python3 is not installed"
 for c in munged mungekey munge unmunge slurmctld slurmd sbatch sinfo squeue scontrol scancel ss timeout setsid; do
   command -v "$c" >/dev/null || fail "$c is not installed (scripts/setup.sh installs slurmctld, slurmd," \
     "slurm-client and munge)"
 done
 if [[ $(id -u) -ne 0 ]]; then
-  fail "must run as root: slurmd starts the job steps as the submitting user and needs root for that" \
-    "(run the suite as root, or this test with sudo)"
+  # Exit 77: ctest reports the test as skipped (SKIP_RETURN_CODE), not passed.
+  echo "slurm test: SKIPPED: needs root (slurmd starts the job steps as the submitting user); run the suite" \
+    "as root, or this script with sudo" >&2
+  exit 77
 fi
 
 tmp=$(mktemp -d /tmp/helicam-slurm.XXXXXX)
@@ -288,7 +291,7 @@ set -e
 
 cmp "$tmp/local/summary.csv" "$OUT/merged/summary.csv" ||
   fail "merged summary.csv differs from the local run's: $(diff "$tmp/local/summary.csv" "$OUT/merged/summary.csv" | head -n 20)"
-rows() { python3 -c 'import json, sys; print(json.dumps(json.load(open(sys.argv[1]))["jobs"], sort_keys=True, indent=1))' "$1"; }
+rows() { "$python" -c 'import json, sys; print(json.dumps(json.load(open(sys.argv[1]))["jobs"], sort_keys=True, indent=1))' "$1"; }
 local_rows=$(rows "$tmp/local/summary.json") || fail "cannot read the rows of $tmp/local/summary.json"
 merged_rows=$(rows "$OUT/merged/summary.json") || fail "cannot read the rows of $OUT/merged/summary.json"
 [[ $local_rows == "$merged_rows" ]] ||

@@ -1,6 +1,6 @@
 // The only translation unit of the collision module that includes CGAL: AABB trees over the part's
 // triangles and over the obstacles' triangles, queried through custom traversal traits (bounded nearest,
-// collect-within-range and early-exit "anything closer than d?"), with the exact face distances on top.
+// collect-within-range and early-exit "anything closer than d?" for points and segments), with the exact face distances on top.
 
 #include "helicam/collision/gouge_checker.hpp"
 
@@ -108,6 +108,23 @@ struct PointCollect {
   }
   bool do_intersect(const Vec&, const Node& node) const {
     return detail::squared_distance_to_box(p, lo_of(node.bbox()), hi_of(node.bbox())) <= r2;
+  }
+};
+
+/// Early exit: is some triangle closer than d to a point?
+struct PointAny {
+  const TriangleSet* set;
+  Vec p;
+  double d2;
+  bool found = false;
+
+  bool go_further() const { return !found; }
+  void intersection(const Vec&, const Primitive& prim) {
+    const auto& t = set->corners[set->index(prim)];
+    if ((detail::closest_on_triangle(p, t[0], t[1], t[2]) - p).squaredNorm() < d2) found = true;
+  }
+  bool do_intersect(const Vec&, const Node& node) const {
+    return detail::squared_distance_to_box(p, lo_of(node.bbox()), hi_of(node.bbox())) < d2;
   }
 };
 
@@ -342,6 +359,12 @@ SegmentDistance GougeChecker::segment_distance_to_obstacles(const Vec& a, const 
 }
 bool GougeChecker::segment_near_part(const Vec& a, const Vec& b, double d_mm, double below_mm, double above_mm) const {
   return impl_->segment_near(impl_->part_set, a, b, d_mm, below_mm, above_mm);
+}
+bool GougeChecker::point_near_part(const Vec& p, double d_mm) const {
+  if (!(d_mm > 0.0)) return false;
+  PointAny traits{&impl_->part_set, p, d_mm * d_mm};
+  impl_->part_set.tree.traversal(p, traits);
+  return traits.found;
 }
 bool GougeChecker::segment_near_obstacles(const Vec& a, const Vec& b, double d_mm, double below_mm,
                                           double above_mm) const {

@@ -14,3 +14,11 @@ target_compile_definitions(preview_png_tests PRIVATE HELICAM_SOURCE_DIR="${PROJE
 helicam_warnings(preview_png_tests)
 add_test(NAME preview_png COMMAND xvfb-run -a -s "-screen 0 1024x768x24" $<TARGET_FILE:preview_png_tests>)
 set_tests_properties(preview_png PROPERTIES TIMEOUT 300)
+
+# The sweep plot needs an X display too: under Xvfb as well.
+add_executable(preview_plot_tests plot_png_test.cpp)
+target_link_libraries(preview_plot_tests PRIVATE helicam::preview helicam::surface VTK::CommonCore
+                      VTK::CommonDataModel VTK::IOImage GTest::gtest_main)
+helicam_warnings(preview_plot_tests)
+add_test(NAME preview_plot COMMAND xvfb-run -a -s "-screen 0 1024x768x24" $<TARGET_FILE:preview_plot_tests>)
+set_tests_properties(preview_plot PROPERTIES TIMEOUT 300)

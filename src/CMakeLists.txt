@@ -24,7 +24,7 @@ add_subdirectory(preview)
 
 helicam_module(job
   SOURCES job/job_file.cpp job/report_json.cpp job/staging.cpp job/cad_export.cpp
-          job/toolpath_csv.cpp job/posting.cpp job/run.cpp
+          job/toolpath_csv.cpp job/posting.cpp job/limits.cpp job/run.cpp
   PUBLIC_DEPS helicam::surface helicam::cad helicam::toolpath helicam::collision helicam::verify helicam::post
               helicam::preview nlohmann_json::nlohmann_json
   PRIVATE_DEPS helicam::mesh helicam_toml_reader fmt::fmt)

@@ -18,6 +18,10 @@ using core::rad_to_deg;
 
 /// Tooth length variation above which the meshing simulation calls a design inconsistent [mm].
 constexpr double kMeshingTolerance_mm = 1e-9;
+/// Largest wave and gear tooth counts: the meshing check's work grows with the teeth, and a drive with more
+/// teeth than this cannot be cut at any size a ball end mill reaches.
+constexpr int kMaxWaves = 100;
+constexpr int kMaxGearTeeth = 1000;
 /// Validation samples the cycle more coarsely than the report: a jam shows at any resolution.
 const MeshingOptions kValidationMeshing{720, std::nullopt};
 
@@ -96,11 +100,14 @@ DesignResult make_design(const DesignSpec& spec) {
   } const s{spec.U.value_or(1), spec.z_E.value_or(0), spec.lambda.value_or(0.5), spec.h_mm.value_or(1.0),
             spec.R_f_mm.value_or(0.0), spec.R_a_mm.value_or(0.0)};
 
-  const bool U_ok = spec.U && s.U >= 1;
-  if (spec.U && !U_ok) c.add("U", std::to_string(s.U), "must be an integer >= 1 (waves on the wave generator)");
-  const bool zE_ok = U_ok && spec.z_E && s.z_E > s.U;
+  const bool U_ok = spec.U && s.U >= 1 && s.U <= kMaxWaves;
+  if (spec.U && !U_ok) {
+    c.add("U", std::to_string(s.U), fmt::format("must be an integer >= 1 and <= {} (waves on the wave generator)", kMaxWaves));
+  }
+  const bool zE_ok = U_ok && spec.z_E && s.z_E > s.U && s.z_E <= kMaxGearTeeth;
   if (U_ok && spec.z_E && !zE_ok) {
-    c.add("z_E", std::to_string(s.z_E), fmt::format("must be an integer greater than U = {}", s.U));
+    c.add("z_E", std::to_string(s.z_E),
+          fmt::format("must be an integer greater than U = {} and at most {}", s.U, kMaxGearTeeth));
   }
   const bool lambda_ok = spec.lambda && std::isfinite(s.lambda) && s.lambda > 0.0 && s.lambda < 1.0;
   if (spec.lambda && !lambda_ok) c.add("lambda", num(s.lambda), "must be in the open interval (0, 1)");

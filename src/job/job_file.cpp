@@ -1,5 +1,7 @@
 #include "helicam/job/job_file.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -21,7 +23,7 @@ namespace {
 using core::Diagnostic;
 
 constexpr std::size_t kMaxJobFileBytes = 1 << 20;  // job files are a few hundred bytes; refuse anything huge
-const std::vector<std::string> kTables = {"design", "parts", "tool", "operation"};
+const std::vector<std::string> kTables = {"design", "parts", "tool", "operation", "limits"};
 
 drive::DesignSpec read_design(TableReader& t) {
   t.reject_unknown({"U", "z_E", "z_O", "lambda", "h_mm", "R_f_mm", "R_a_mm", "hand", "tooth_width_deg",
@@ -79,6 +81,30 @@ Diagnostic file_problem(const std::string& source, const std::string& key, const
   }
   d.message = std::move(message);
   return d;
+}
+
+/// Table [limits]: the resource bounds of every operation.
+Limits read_limits(const toml::table& table, std::string_view text, const std::string& source,
+                   std::vector<Diagnostic>& problems) {
+  Limits limits;
+  TableReader t(table, "limits", text, source, problems, &limits.lines);
+  t.reject_unknown({"max_poses", "max_blocks", "max_gcode_bytes"});
+  constexpr std::int64_t kMost = std::int64_t{1} << 40;
+  const auto set = [&](const char* key, const char* what, std::size_t& field) {
+    if (const auto v = t.count(key, what, kMost)) field = static_cast<std::size_t>(*v);
+  };
+  set("max_poses", "poses of one operation's toolpath", limits.max_poses);
+  set("max_blocks", "motion blocks of one operation's program", limits.max_blocks);
+  set("max_gcode_bytes", "bytes of one operation's G-code file", limits.max_gcode_bytes);
+  return limits;
+}
+
+/// Whether a name can be the stem of an output file: no path separators, not hidden, not "." or "..".
+bool file_name_safe(const std::string& name) {
+  return !name.empty() && name.size() <= 100 && name[0] != '.' &&
+         std::all_of(name.begin(), name.end(), [](char c) {
+           return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
+         });
 }
 
 /// [[tool]] tables.
@@ -167,6 +193,9 @@ std::vector<Operation> read_operations(const toml::array* tables, const Job& job
     t.require("tool", "the name of a [[tool]]");
     Operation op;
     op.name = t.text("name", "the operation's name").value_or("");
+    if (!op.name.empty() && !file_name_safe(op.name)) {
+      t.reject("name", "must be letters, digits, '_', '-' or '.', not starting with '.' (it names the output files)");
+    }
     if (const auto part = t.choice("part", {"wave_generator", "end_face_gear", "tooth_front_end", "tooth_rear_end"})) {
       op.part = *part == "wave_generator"    ? surface::PartKind::WaveGenerator
                 : *part == "end_face_gear"   ? surface::PartKind::EndFaceGear
@@ -338,7 +367,7 @@ Job parse_job(std::string_view text, const std::string& source) {
   for (const auto& [key, node] : root) {
     if (std::find(kTables.begin(), kTables.end(), key.str()) == kTables.end()) {
       problems.push_back(file_problem(source, std::string(key.str()), &node,
-                                      "unknown top-level key; allowed: the tables [design], [parts], [[tool]] and [[operation]]"));
+                                      "unknown top-level key; allowed: the tables [design], [parts], [[tool]], [[operation]] and [limits]"));
     } else if ((key.str() == "tool" || key.str() == "operation") ? !node.is_array_of_tables() : !node.is_table()) {
       const bool array = key.str() == "tool" || key.str() == "operation";
       problems.push_back(file_problem(source, std::string(key.str()), &node,
@@ -380,7 +409,11 @@ Job parse_job(std::string_view text, const std::string& source) {
     parts_reader.add_located(carrier_problems);
   }
 
-  Job job{source, result.design.value_or(drive::DriveDesign{}), parts, carrier, {}, {}};
+  Job job{source, result.design.value_or(drive::DriveDesign{}), parts, carrier, {}, {}, {}};
+  if (const toml::table* limits_table = root["limits"].as_table()) {
+    job.limits = read_limits(*limits_table, text, source, problems);
+  }
+  job.limits.source = source;
   job.tools = read_tools(root["tool"].as_array(), text, source, problems);
   if (result.design && !parts_reader.any_problem()) {
     job.operations = read_operations(root["operation"].as_array(), job, text, source, problems);

@@ -21,9 +21,18 @@ Posted post_toolpath(const toolpath::Toolpath& path, const post::Machine& machin
   settings.tool_name = s.tool_name;
   post::ProgramOptions options;
   options.tip_tolerance_mm = s.tip_tolerance_mm;
+  options.max_blocks = s.limits.max_blocks;
+  post::GcodeOptions gcode;
+  gcode.max_bytes = s.limits.max_gcode_bytes;
   Posted out;
-  out.program = post::make_program(post::to_moves(path, settings), machine, options);
-  out.gcode = post::emit_gcode(out.program, machine, header).text;
+  try {
+    out.program = post::make_program(post::to_moves(path, settings), machine, options);
+    out.gcode = post::emit_gcode(out.program, machine, header, gcode).text;
+  } catch (const core::InvalidInput& e) {
+    const core::Diagnostic& d = e.diagnostics().front();
+    if (d.key != "max_blocks" && d.key != "max_gcode_bytes") throw;
+    throw core::InvalidInput({limit_exceeded(s.limits, d.key, s.operation.empty() ? header.program : s.operation, d.message)});
+  }
   return out;
 }
 

@@ -223,6 +223,8 @@ post::MachineProgram post_operation(const Job& job, const Operation& op, const t
   settings.tool_number = op.tool_number;
   settings.tool_name = op.tool;
   settings.tip_tolerance_mm = op.post_tolerance_mm;
+  settings.limits = job.limits;
+  settings.operation = op.name;
   post::ProgramHeader header;
   header.program = op.name;
   header.job = job.source;
@@ -260,7 +262,7 @@ OperationSummary run_operation(const Job& job, const Operation& op, Checkers& ch
     search.required_clearance_mm = op.check.clearance_mm;
     plan.axis = search;
   }
-  const toolpath::PlanResult planned = toolpath::plan_finishing(checker.part(), tool, plan);
+  const toolpath::PlanResult planned = plan_within(job.limits, op.name, checker.part(), tool, plan);
   for (const auto& p : planned.problems) s.findings.push_back(core::format(p));
   s.min_band_fraction = 1.0;
   for (const auto& f : planned.reach.flanks) s.min_band_fraction = std::min(s.min_band_fraction, f.min_fraction);
@@ -320,6 +322,7 @@ OperationSummary run_operation(const Job& job, const Operation& op, Checkers& ch
       const post::MachineProgram program = post_operation(job, op, path, options.version, s, staging);
       if (options.verify_all || op.verify) simulate(op, tool, checker.part(), program, s, staging);
     } catch (const core::InvalidInput& e) {
+      if (exceeds_limits(e)) throw;  // a resource bound stops the whole job, nothing written
       // A pose the machine cannot reach is this operation's failure, named in its report.
       s.ok = false;
       s.input_error = true;

@@ -58,12 +58,15 @@ std::string toolpath_csv(const toolpath::Toolpath& path, const ToolpathOrigin& o
 namespace {
 
 constexpr int kColumns = 20;
+constexpr double kMaxIndex = 2147483647.0;   // pass and flank indices are ints
+constexpr double kMaxLengthMm = 1e6;         // coordinates and radii: a part within a kilometre of its origin
+constexpr double kMaxScrewRad = 2000.0 * 3.14159265358979323846;  // a screw of at most 1000 turns
 
-[[noreturn]] void malformed(const std::filesystem::path& file, int line, const std::string& what) {
-  throw core::InvalidInput({{file.string(), "", line, 0, "", "not a helicam toolpath file: " + what}});
+[[noreturn]] void malformed(const std::string& file, int line, const std::string& what) {
+  throw core::InvalidInput({{file, "", line, 0, "", "not a helicam toolpath file: " + what}});
 }
 
-double number(const std::string& text, const std::filesystem::path& file, int line, const char* column) {
+double number(const std::string& text, const std::string& file, int line, const char* column) {
   char* end = nullptr;
   const double v = std::strtod(text.c_str(), &end);
   if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(v)) {
@@ -72,7 +75,27 @@ double number(const std::string& text, const std::filesystem::path& file, int li
   return v;
 }
 
-toolpath::FeedKind feed_kind(const std::string& text, const std::filesystem::path& file, int line) {
+/// A number column in [-limit, limit].
+double bounded(const std::string& text, const std::string& file, int line, const char* column, double limit) {
+  const double v = number(text, file, line, column);
+  if (std::abs(v) > limit) {
+    malformed(file, line, fmt::format("column {} = \"{}\" is out of range; allowed: |value| <= {}", column, text,
+                                      core::format_number(limit)));
+  }
+  return v;
+}
+
+/// An integer column: a whole number in [lo, hi].
+double whole(const std::string& text, const std::string& file, int line, const char* column, double lo, double hi) {
+  const double v = number(text, file, line, column);
+  if (v != std::floor(v) || v < lo || v > hi) {
+    malformed(file, line, fmt::format("column {} = \"{}\" must be an integer in [{}, {}]", column, text,
+                                      core::format_number(lo), core::format_number(hi)));
+  }
+  return v;
+}
+
+toolpath::FeedKind feed_kind(const std::string& text, const std::string& file, int line) {
   for (const toolpath::FeedKind k : {toolpath::FeedKind::Rapid, toolpath::FeedKind::Feed, toolpath::FeedKind::Link,
                                      toolpath::FeedKind::Plunge, toolpath::FeedKind::Retract}) {
     if (text == feed_name(k)) return k;
@@ -83,8 +106,16 @@ toolpath::FeedKind feed_kind(const std::string& text, const std::filesystem::pat
 }  // namespace
 
 toolpath::Toolpath read_toolpath_csv(const std::filesystem::path& file, ToolpathOrigin* origin) {
-  std::ifstream in(file);
+  std::ifstream in(file, std::ios::binary);
   if (!in) throw core::IoError(fmt::format("{}: cannot open toolpath file", file.string()));
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw core::IoError(fmt::format("{}: error while reading toolpath file", file.string()));
+  return parse_toolpath_csv(text.str(), file.string(), origin);
+}
+
+toolpath::Toolpath parse_toolpath_csv(std::string_view text, const std::string& file, ToolpathOrigin* origin) {
+  std::istringstream in{std::string(text)};
   std::string line;
   int number_of_line = 1;
   if (!std::getline(in, line) || line.rfind("# helicam toolpath", 0) != 0) {
@@ -99,7 +130,7 @@ toolpath::Toolpath read_toolpath_csv(const std::filesystem::path& file, Toolpath
     std::string key = field.substr(0, eq);
     key.erase(0, key.find_first_not_of(' '));
     const std::string value = field.substr(eq + 1);
-    if (key == "ball_radius_mm") path.ball_radius_mm = number(value, file, 1, "ball_radius_mm");
+    if (key == "ball_radius_mm") path.ball_radius_mm = bounded(value, file, 1, "ball_radius_mm", kMaxLengthMm);
     if (key == "operation") meta.operation = value;
     if (key == "part") meta.part = value;
     if (key == "tool") meta.tool = value;
@@ -117,24 +148,29 @@ toolpath::Toolpath read_toolpath_csv(const std::filesystem::path& file, Toolpath
     if (cells.size() != kColumns) {
       malformed(file, number_of_line, fmt::format("{} columns; allowed: {}", cells.size(), kColumns));
     }
-    const auto num = [&](int i, const char* column) { return number(cells[static_cast<std::size_t>(i)], file, number_of_line, column); };
+    const auto num = [&](int i, const char* column, double limit = kMaxLengthMm) {
+      return bounded(cells[static_cast<std::size_t>(i)], file, number_of_line, column, limit);
+    };
     toolpath::Pose p;
     p.feed = feed_kind(cells[4], file, number_of_line);
-    p.pass = static_cast<int>(num(5, "pass"));
+    const auto integer = [&](int i, const char* column, double lo, double hi) {
+      return whole(cells[static_cast<std::size_t>(i)], file, number_of_line, column, lo, hi);
+    };
+    p.pass = static_cast<int>(integer(5, "pass", -1, kMaxIndex));
     p.center_mm = {num(6, "center_x_mm"), num(7, "center_y_mm"), num(8, "center_z_mm")};
     p.axis = Eigen::Vector3d(num(9, "axis_x"), num(10, "axis_y"), num(11, "axis_z"));
     if (std::abs(p.axis.norm() - 1.0) > 1e-9) malformed(file, number_of_line, "the tool axis is not a unit vector");
     p.contact_mm = {num(12, "contact_x_mm"), num(13, "contact_y_mm"), num(14, "contact_z_mm")};
-    p.flank = static_cast<int>(num(15, "flank"));
-    p.flank2 = static_cast<int>(num(16, "flank2"));
+    p.flank = static_cast<int>(integer(15, "flank", -1, kMaxIndex));
+    p.flank2 = static_cast<int>(integer(16, "flank2", -1, kMaxIndex));
     p.r_mm = num(17, "r_mm");
-    p.phi_rad = num(18, "phi_rad");
-    p.flags = static_cast<std::uint32_t>(num(19, "flags"));
+    p.phi_rad = num(18, "phi_rad", kMaxScrewRad);
+    p.flags = static_cast<std::uint32_t>(integer(19, "flags", 0, 4294967295.0));
     const std::string& move = cells[1];
     if (path.poses.empty()) {
       if (move != "start") malformed(file, number_of_line, "the first pose's move must be \"start\"");
     } else if (move == "screw") {
-      path.moves.push_back(toolpath::ScrewMove{num(2, "screw_angle_rad"), num(3, "screw_pitch_mm_per_rad")});
+      path.moves.push_back(toolpath::ScrewMove{num(2, "screw_angle_rad", kMaxScrewRad), num(3, "screw_pitch_mm_per_rad")});
     } else if (move == "line") {
       path.moves.push_back(toolpath::LinearMove{});
     } else {

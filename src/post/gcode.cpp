@@ -6,6 +6,8 @@
 
 #include <fmt/format.h>
 
+#include "helicam/core/error.hpp"
+
 namespace helicam::post {
 
 namespace {
@@ -21,7 +23,8 @@ std::string replace_all(std::string s, const std::string& from, const std::strin
 
 class Emitter {
  public:
-  Emitter(const MachineProgram& p, const Machine& m, const ProgramHeader& h) : p_(p), m_(m), d_(m.dialect), h_(h) {}
+  Emitter(const MachineProgram& p, const Machine& m, const ProgramHeader& h, const GcodeOptions& o)
+      : p_(p), m_(m), d_(m.dialect), h_(h), o_(o) {}
 
   Gcode run() {
     for (const auto& line : d_.program_start) line_out(fill(line));
@@ -67,6 +70,13 @@ class Emitter {
     }
     out_.text += text;
     out_.text += '\n';
+    if (out_.text.size() > o_.max_bytes) {
+      throw core::InvalidInput({core::problem(
+          "max_gcode_bytes", static_cast<double>(o_.max_bytes),
+          fmt::format("the program for {} would be larger than this many bytes (stopped at program item {} of {}); "
+                      "loosen the tolerances or raise the limit",
+                      m_.name, index_ + 1, p_.items.size()))});
+    }
   }
 
   void comment(const std::string& text) {
@@ -164,9 +174,10 @@ class Emitter {
   const Machine& m_;
   const Dialect& d_;
   const ProgramHeader& h_;
+  const GcodeOptions& o_;
   Gcode out_;
   std::size_t index_ = 0;
-  int line_number_ = m_.dialect.line_start;
+  long long line_number_ = m_.dialect.line_start;  // line_start + blocks * line_step outgrows an int
   int tool_ = 1;
   double rpm_ = 0.0;
   bool tcp_ = false;
@@ -179,8 +190,9 @@ class Emitter {
 
 }  // namespace
 
-Gcode emit_gcode(const MachineProgram& program, const Machine& machine, const ProgramHeader& header) {
-  return Emitter(program, machine, header).run();
+Gcode emit_gcode(const MachineProgram& program, const Machine& machine, const ProgramHeader& header,
+                 const GcodeOptions& options) {
+  return Emitter(program, machine, header, options).run();
 }
 
 }  // namespace helicam::post

@@ -1,6 +1,7 @@
 #include "helicam/post/machine.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <numbers>
@@ -24,6 +25,29 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 
 using Reader = toml_reader::TableReader;
 
+/// Machine files are a few kilobytes; refuse anything huge before parsing it.
+constexpr std::size_t kMaxMachineFileBytes = 1 << 20;
+
+/// The finite number at `key` (absent: empty; NaN or infinite: reported, empty).
+std::optional<double> finite_number(Reader& r, const char* key, const char* what) {
+  const auto v = r.number(key, what);
+  if (v && !std::isfinite(*v)) {
+    r.reject(key, fmt::format("must be a finite number ({})", what));
+    return std::nullopt;
+  }
+  return v;
+}
+
+/// The vector of three finite numbers at `key`.
+std::optional<Eigen::Vector3d> finite_vector(Reader& r, const char* key, const char* what) {
+  const auto v = r.vector3(key, what);
+  if (v && !v->allFinite()) {
+    r.reject(key, fmt::format("must be three finite numbers ({})", what));
+    return std::nullopt;
+  }
+  return v;
+}
+
 void read_dialect(Reader& r, Dialect& d, std::string_view text, const std::string& source,
                   std::vector<core::Diagnostic>& problems, std::map<std::string, int>& lines) {
   r.reject_unknown({"name", "extension", "decimals", "modal", "line_numbers", "line_prefix", "line_start", "line_step",
@@ -35,12 +59,23 @@ void read_dialect(Reader& r, Dialect& d, std::string_view text, const std::strin
   r.require("extension", "G-code file extension");
   r.require("feed_mode", "\"inverse_time_for_rotary\" or \"units_per_minute\"");
   if (auto v = r.text("name", "controller name")) d.name = *v;
-  if (auto v = r.text("extension", "file extension without dot")) d.extension = *v;
+  if (auto v = r.text("extension", "file extension without dot")) {
+    const bool plain = !v->empty() && v->size() <= 8 &&
+                       std::all_of(v->begin(), v->end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)); });
+    if (plain) d.extension = *v;
+    else r.reject("extension", "must be 1 to 8 letters or digits (the G-code file's extension, without the dot)");
+  }
   if (auto v = r.boolean("modal", "leave out unchanged words")) d.modal = *v;
   if (auto v = r.boolean("line_numbers", "number the blocks")) d.line_numbers = *v;
   if (auto v = r.text("line_prefix", "text before block numbers")) d.line_prefix = *v;
-  if (auto v = r.integer("line_start", "first block number")) d.line_start = *v;
-  if (auto v = r.integer("line_step", "block number step")) d.line_step = *v;
+  if (auto v = r.integer("line_start", "first block number")) {
+    if (*v < 0) r.reject("line_start", "must be an integer >= 0");
+    else d.line_start = *v;
+  }
+  if (auto v = r.integer("line_step", "block number step")) {
+    if (*v < 1) r.reject("line_step", "must be an integer >= 1");
+    else d.line_step = *v;
+  }
   if (auto v = r.choice("comment", {"paren", "semicolon"})) d.comment = *v == "paren" ? CommentStyle::Paren : CommentStyle::Semicolon;
   if (auto v = r.boolean("explicit_plus", "write + before positive values")) d.explicit_plus = *v;
   if (auto v = r.boolean("spaces", "space between words")) d.spaces = *v;
@@ -134,13 +169,13 @@ Machine parse_machine(std::string_view text, const std::string& source) {
     if (auto v = r.text("description", "free text")) m.description = *v;
     if (auto v = r.choice("interpolation", {"joint", "tcp"})) m.interpolation = *v == "tcp" ? Interpolation::Tcp : Interpolation::Joint;
     if (auto v = r.choice("tool_length", {"controller", "post"})) m.tool_length = *v == "post" ? ToolLength::Post : ToolLength::Controller;
-    if (auto v = r.vector3("tool_direction", "spindle axis, tip toward holder")) {
+    if (auto v = finite_vector(r, "tool_direction", "spindle axis, tip toward holder")) {
       if (v->norm() < 1e-9) r.reject("tool_direction", "must not be the zero vector");
       else m.tool_direction = v->normalized();
     }
-    if (auto v = r.vector3("work_offset_mm", "part origin at zero rotary angles [mm]")) m.work_offset_mm = *v;
+    if (auto v = finite_vector(r, "work_offset_mm", "part origin at zero rotary angles [mm]")) m.work_offset_mm = *v;
     if (auto v = r.text("work_offset_code", "G54 ...")) m.work_offset_code = *v;
-    if (auto v = r.number("safe_z_mm", "safe height [mm]")) m.safe_z_mm = *v;
+    if (auto v = finite_number(r, "safe_z_mm", "safe height [mm]")) m.safe_z_mm = *v;
   }
 
   if (const toml::table* t = table_of("axes")) {
@@ -157,12 +192,12 @@ Machine parse_machine(std::string_view text, const std::string& source) {
       ar.require("max_mm", "upper limit [mm]");
       LinearAxis& axis = m.linear[i];
       axis.letter = name[0];
-      const auto lo = ar.number("min_mm", "lower limit [mm]");
-      const auto hi = ar.number("max_mm", "upper limit [mm]");
+      const auto lo = finite_number(ar, "min_mm", "lower limit [mm]");
+      const auto hi = finite_number(ar, "max_mm", "upper limit [mm]");
       if (lo) axis.min_mm = *lo;
       if (hi) axis.max_mm = *hi;
       if (lo && hi && *lo >= *hi) ar.reject("min_mm", fmt::format("must be less than max_mm = {}", core::format_number(*hi)));
-      if (auto v = ar.number("max_feed_mm_per_min", "fastest feed [mm/min]")) {
+      if (auto v = finite_number(ar, "max_feed_mm_per_min", "fastest feed [mm/min]")) {
         if (*v <= 0.0) ar.reject("max_feed_mm_per_min", "must be > 0");
         else axis.max_feed_mm_per_min = *v;
       }
@@ -195,27 +230,32 @@ Machine parse_machine(std::string_view text, const std::string& source) {
         r.reject_unknown({"letter", "on", "direction", "pivot_mm", "sign", "min_deg", "max_deg", "wraps", "max_feed_deg_per_min"});
         for (const char* k : {"letter", "on", "direction", "pivot_mm", "min_deg", "max_deg"}) r.require(k, "rotary axis");
         RotaryAxis a;
-        if (auto v = r.choice("letter", {"A", "B", "C"})) a.letter = (*v)[0];
+        if (auto v = r.choice("letter", {"A", "B", "C"})) {
+          a.letter = (*v)[0];
+          for (const RotaryAxis& other : m.rotary) {
+            if (other.letter == a.letter) r.reject("letter", "another [[rotary]] has this letter; letters must differ");
+          }
+        }
         if (auto v = r.choice("on", {"table", "head"})) {
           a.on = *v == "head" ? Mount::Head : Mount::Table;
           if (a.on == Mount::Head) r.reject("on", "head rotaries are not supported by the kinematics yet; allowed: \"table\"");
         }
-        if (auto v = r.vector3("direction", "axis direction")) {
+        if (auto v = finite_vector(r, "direction", "axis direction")) {
           if (v->norm() < 1e-9) r.reject("direction", "a rotary axis direction must not be the zero vector");
           else a.direction = v->normalized();
         }
-        if (auto v = r.vector3("pivot_mm", "a point of the axis [mm]")) a.pivot_mm = *v;
+        if (auto v = finite_vector(r, "pivot_mm", "a point of the axis [mm]")) a.pivot_mm = *v;
         if (auto v = r.integer("sign", "+1 or -1")) {
           if (*v != 1 && *v != -1) r.reject("sign", "must be 1 or -1");
           else a.sign = *v;
         }
-        const auto lo = r.number("min_deg", "lower limit [deg]");
-        const auto hi = r.number("max_deg", "upper limit [deg]");
+        const auto lo = finite_number(r, "min_deg", "lower limit [deg]");
+        const auto hi = finite_number(r, "max_deg", "upper limit [deg]");
         if (lo) a.min_rad = *lo * kDeg;
         if (hi) a.max_rad = *hi * kDeg;
         if (lo && hi && *lo >= *hi) r.reject("min_deg", fmt::format("must be less than max_deg = {}", core::format_number(*hi)));
         if (auto v = r.boolean("wraps", "the controller works modulo 360 deg")) a.wraps = *v;
-        if (auto v = r.number("max_feed_deg_per_min", "fastest rotation [deg/min]")) {
+        if (auto v = finite_number(r, "max_feed_deg_per_min", "fastest rotation [deg/min]")) {
           if (*v <= 0.0) r.reject("max_feed_deg_per_min", "must be > 0");
           else a.max_feed_rad_per_min = *v * kDeg;
         }
@@ -241,6 +281,13 @@ Machine parse_machine(std::string_view text, const std::string& source) {
 }
 
 Machine read_machine(const std::filesystem::path& path) {
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  if (!ec && size > kMaxMachineFileBytes) {
+    throw core::InvalidInput({{path.string(), "", 0, 0, "",
+                               fmt::format("machine file is {} bytes; allowed: at most {} bytes", size,
+                                           kMaxMachineFileBytes)}});
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw core::IoError(fmt::format("{}: cannot read the machine file (missing or unreadable)", path.string()));
   std::ostringstream s;

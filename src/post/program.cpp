@@ -74,6 +74,19 @@ class Builder {
   void push(MotionBlock b) {
     last_ = b;
     has_last_ = true;
+    add_block(std::move(b));
+  }
+
+  /// Appends a motion block, within the options' bound.
+  void add_block(MotionBlock b) {
+    if (static_cast<std::size_t>(out_.stats.motion_blocks) >= o_.max_blocks) {
+      core::Diagnostic d = core::problem("max_blocks", static_cast<double>(o_.max_blocks),
+                                         fmt::format("the program for {} would hold more motion blocks than this "
+                                                     "(stopped at move {} of {}); loosen the post tolerance or "
+                                                     "raise the limit",
+                                                     m_.name, move_ + 1, moves_.moves.size()));
+      throw core::InvalidInput({d});
+    }
     ++out_.stats.motion_blocks;
     out_.items.emplace_back(std::move(b));
   }
@@ -91,14 +104,9 @@ class Builder {
     for (const RotaryAxis& a : m_.rotary) turn.only.push_back(a.letter);
     MotionBlock over = up;
     over.only = {'X', 'Y'};
-    out_.items.emplace_back(up);
-    out_.stats.motion_blocks += 1;
-    if (!turn.only.empty()) {
-      out_.items.emplace_back(turn);
-      out_.stats.motion_blocks += 1;
-    }
-    out_.items.emplace_back(over);
-    out_.stats.motion_blocks += 1;
+    add_block(up);
+    if (!turn.only.empty()) add_block(turn);
+    add_block(over);
     MotionBlock down = block(j, pose, true, index);
     down.only = {'Z'};
     if (m_.interpolation == Interpolation::Tcp) down.only = {'X', 'Y', 'Z'};
@@ -116,8 +124,7 @@ class Builder {
     up.program.xyz_mm.z() = m_.safe_z_mm;
     up.joints.xyz_mm.z() = m_.safe_z_mm;
     up.only = {'Z'};
-    out_.items.emplace_back(up);
-    ++out_.stats.motion_blocks;
+    add_block(up);
     retracted_ = true;
   }
 

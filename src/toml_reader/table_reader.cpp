@@ -88,6 +88,21 @@ std::optional<int> TableReader::integer(const char* key, const char* what) {
   return std::nullopt;
 }
 
+std::optional<std::int64_t> TableReader::count(const char* key, const char* what, std::int64_t max) {
+  const toml::node* node = table_.get(key);
+  if (!node) return std::nullopt;
+  const auto v = node->value_exact<int64_t>();
+  if (!v) {
+    problem(key, *node, fmt::format("must be an integer ({})", what));
+  } else if (*v < 1 || *v > max) {
+    problem(key, *node, fmt::format("is out of range: allowed 1 to {} ({})", max, what));
+  } else {
+    return *v;
+  }
+  failed_.insert(key);
+  return std::nullopt;
+}
+
 std::optional<double> TableReader::number(const char* key, const char* what) {
   const toml::node* node = table_.get(key);
   if (!node) return std::nullopt;

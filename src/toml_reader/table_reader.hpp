@@ -2,6 +2,7 @@
 // Reads the keys of one TOML table with their types, collecting every problem as a located diagnostic.
 // Internal library of the modules that read TOML files (job files, machine files); toml++ stays inside them.
 
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <set>
@@ -28,6 +29,8 @@ class TableReader {
   void reject_unknown(const std::vector<std::string>& known);
   /// The integer at `key`, empty when absent or malformed (then reported and marked failed).
   std::optional<int> integer(const char* key, const char* what);
+  /// The count at `key`: an integer in [1, max]; empty when absent or malformed (then reported and marked failed).
+  std::optional<std::int64_t> count(const char* key, const char* what, std::int64_t max);
   /// The number (integer or float) at `key`, empty when absent or malformed.
   std::optional<double> number(const char* key, const char* what);
   /// The boolean at `key`, empty when absent or malformed.

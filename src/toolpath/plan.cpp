@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <string>
 
 #include <Eigen/Geometry>
 
@@ -19,17 +20,31 @@ double angle_between(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return std::atan2(a.cross(b).norm(), a.dot(b));
 }
 
+/// The problem of a path that would hold more than max_poses poses.
+core::Diagnostic too_many_poses(std::size_t max_poses, const std::string& why) {
+  return problem("max_poses", static_cast<double>(max_poses),
+                 "the toolpath would hold more poses than this (" + why +
+                     "); coarsen scallop_mm, chord_tolerance_mm or max_axis_step_deg, narrow r_min_mm..r_max_mm, "
+                     "or raise the limit");
+}
+
 /// Splits screws whose axis turns more than max_step and refines crest pivots (same contact point) whose
-/// axis or normal steps exceed it; returns the number of other moves that still exceed it.
-int bound_axis_steps(PassChain& c, double max_step, double R) {
+/// axis or normal steps exceed it; returns the number of other moves that still exceed it. Stops, returning
+/// -1, as soon as the chain would hold more than `budget` poses.
+int bound_axis_steps(PassChain& c, double max_step, double R, std::size_t budget) {
   std::vector<Pose> poses{c.poses.front()};
   std::vector<Move> moves;
   int over = 0;
   for (std::size_t i = 0; i < c.moves.size(); ++i) {
     const Pose& a = c.poses[i];
     const Pose& b = c.poses[i + 1];
+    // Poses still free once every remaining move has its end pose.
+    const std::size_t needed = poses.size() + (c.moves.size() - i);
+    if (needed > budget) return -1;
+    const double spare = static_cast<double>(budget - needed);
     if (const auto* s = std::get_if<ScrewMove>(&c.moves[i])) {
       const int n = screw_substeps(a, *s, 1e300, max_step);
+      if (n - 1 > spare) return -1;
       const ScrewMove piece{s->angle_rad / n, s->pitch_mm_per_rad};
       for (int k = 1; k < n; ++k) {
         moves.emplace_back(piece);
@@ -42,7 +57,9 @@ int bound_axis_steps(PassChain& c, double max_step, double R) {
     const double step = angle_between(a.axis, b.axis);
     const bool pivot = (a.contact_mm - b.contact_mm).norm() < 1e-12 && a.flank >= 0;
     if (step > max_step && pivot) {
-      const int n = static_cast<int>(std::ceil(step / max_step));
+      const double pieces = std::ceil(step / max_step);
+      if (pieces - 1.0 > spare) return -1;
+      const int n = static_cast<int>(pieces);
       const Eigen::Vector3d m1 = (a.center_mm - a.contact_mm) / R;
       const Eigen::Vector3d m2 = (b.center_mm - b.contact_mm) / R;
       const double g = angle_between(m1, m2);
@@ -74,16 +91,20 @@ int bound_axis_steps(PassChain& c, double max_step, double R) {
 std::vector<core::Diagnostic> validate(const PlanOptions& o, const Tool& tool, const PartFaces& part) {
   std::vector<core::Diagnostic> out;
   const double R = tool.radius_mm;
-  if (!std::isfinite(o.scallop_mm) || o.scallop_mm <= 0.0 || (R > 0.0 && o.scallop_mm >= R)) {
-    out.push_back(problem("scallop_mm", o.scallop_mm, "the scallop height must be > 0 mm and below the ball radius " + num(R)));
+  const std::string least = num(kMinTolerance_mm);
+  if (!std::isfinite(o.scallop_mm) || o.scallop_mm < kMinTolerance_mm || (R > 0.0 && o.scallop_mm >= R)) {
+    out.push_back(problem("scallop_mm", o.scallop_mm,
+                          "the scallop height must be >= " + least + " mm and below the ball radius " + num(R)));
   }
-  if (!std::isfinite(o.gouge_tolerance_mm) || o.gouge_tolerance_mm <= 0.0) {
-    out.push_back(problem("gouge_tolerance_mm", o.gouge_tolerance_mm, "must be a length > 0 mm"));
+  if (!std::isfinite(o.gouge_tolerance_mm) || o.gouge_tolerance_mm < kMinTolerance_mm) {
+    out.push_back(problem("gouge_tolerance_mm", o.gouge_tolerance_mm, "must be a length >= " + least + " mm"));
   }
-  if (!std::isfinite(o.chord_tolerance_mm) || o.chord_tolerance_mm <= 0.0 || (R > 0.0 && o.chord_tolerance_mm >= R)) {
+  if (!std::isfinite(o.chord_tolerance_mm) || o.chord_tolerance_mm < kMinTolerance_mm ||
+      (R > 0.0 && o.chord_tolerance_mm >= R)) {
     out.push_back(problem("chord_tolerance_mm", o.chord_tolerance_mm,
-                          "the chord tolerance must be > 0 mm and below the ball radius " + num(R)));
+                          "the chord tolerance must be >= " + least + " mm and below the ball radius " + num(R)));
   }
+  if (o.max_poses < 1) out.push_back(problem("max_poses", 0.0, "must be >= 1"));
   const double r0 = o.r_min_mm.value_or(part.r_inner_mm);
   const double r1 = o.r_max_mm.value_or(part.r_outer_mm);
   if (!(r0 >= part.r_inner_mm - 1e-12) || !(r0 < part.r_outer_mm)) {
@@ -92,8 +113,8 @@ std::vector<core::Diagnostic> validate(const PlanOptions& o, const Tool& tool, c
   if (!(r1 <= part.r_outer_mm + 1e-12) || !(r1 > r0)) {
     out.push_back(problem("r_max_mm", r1, "must be in (r_min_mm, " + num(part.r_outer_mm) + "]"));
   }
-  if (!(o.smoothing.max_step_rad > 0.0)) {
-    out.push_back(problem("smoothing.max_step_rad", o.smoothing.max_step_rad, "must be > 0 rad"));
+  if (!(o.smoothing.max_step_rad >= kMinAxisStep_rad)) {
+    out.push_back(problem("smoothing.max_step_rad", o.smoothing.max_step_rad, "must be >= " + num(kMinAxisStep_rad) + " rad"));
   }
   if (!(o.smoothing.weight > 0.0 && o.smoothing.weight <= 1.0)) {
     out.push_back(problem("smoothing.weight", o.smoothing.weight, "must be in (0, 1]"));
@@ -193,13 +214,31 @@ PlanResult plan_finishing(const PartFaces& part, const Tool& tool, const PlanOpt
   const bool zigzag = o.ordering == Ordering::ZigZag;
   std::vector<PassChain> chains;
 
+  // Every pass holds at least two poses: a band that needs more passes than the budget allows is refused before
+  // any is built, and the chains built are counted as they come.
+  const double budget = static_cast<double>(o.max_poses);
+  std::size_t poses = 0;
+  const auto over_budget = [&](const std::string& why) {
+    res.problems.push_back(too_many_poses(o.max_poses, why));
+    return res;
+  };
+  const auto beyond_budget = [&](const PassChain& c) {
+    poses += c.poses.size();
+    return poses > o.max_poses;
+  };
+
   if (o.strategy == Strategy::Helix) {
+    const double passes = std::ceil((r1 - r0) / s) + 1.0;
+    if (2.0 * passes > budget) {
+      return over_budget(num(passes) + " helix passes at a stepover of " + num(s) + " mm");
+    }
     const std::vector<double> radii = even_steps(r0, r1, s);
     bool whole = o.flanks == FlankSelection::All && part.full_turn;
     for (int k = 0; whole && k < n; ++k) whole = res.reach.flanks[k].reachable_everywhere;
     if (whole) {
       for (std::size_t i = 0; i < radii.size(); ++i) {
         PassChain c = helix_pass_whole_face(part, radii[i], R, tol);
+        if (beyond_budget(c)) return over_budget("more than the limit after " + std::to_string(i + 1) + " passes");
         if (c.poses.empty()) continue;
         if (zigzag && i % 2 == 1) reverse_chain(c.poses, c.moves);
         chains.push_back(std::move(c));
@@ -209,6 +248,7 @@ PlanResult plan_finishing(const PartFaces& part, const Tool& tool, const PlanOpt
         int count = 0;
         for (const double r : radii) {
           PassChain c = helix_pass_on_flank(part, k, r, R);
+          if (beyond_budget(c)) return over_budget("more than the limit after " + std::to_string(chains.size()) + " passes");
           if (c.poses.empty()) continue;
           if (zigzag && count % 2 == 1) reverse_chain(c.poses, c.moves);
           ++count;
@@ -234,11 +274,16 @@ PlanResult plan_finishing(const PartFaces& part, const Tool& tool, const PlanOpt
         continue;
       }
       const double dphi = radial_step_rad(part.flanks[k].surface, s, r1);
-      int count = 0;
+      const double passes = std::ceil((hi - lo) / dphi) + 1.0;
+      if (2.0 * passes > budget - static_cast<double>(poses)) {
+        return over_budget(num(passes) + " radial passes on flank " + std::to_string(k));
+      }
+      int built = 0;
       for (const double phi : even_steps(lo, hi, dphi)) {
-        const bool out = !zigzag || count % 2 == 0;
+        const bool out = !zigzag || built % 2 == 0;
         chains.push_back(radial_pass(part, k, phi, out ? r0 : r1, out ? r1 : r0, R, tol));
-        ++count;
+        ++built;
+        if (beyond_budget(chains.back())) return over_budget("more than the limit after " + std::to_string(chains.size()) + " passes");
       }
     }
   }
@@ -249,16 +294,22 @@ PlanResult plan_finishing(const PartFaces& part, const Tool& tool, const PlanOpt
                         std::find(flanks.begin(), flanks.end(), e.right) != flanks.end();
       if (!want) continue;
       PassChain c = pencil_pass(part, e, r0, r1, R, tol);
+      if (beyond_budget(c)) return over_budget("more than the limit with the pencil passes");
       if (!c.poses.empty()) chains.push_back(std::move(c));
     }
   }
 
   int missed = 0;
   int over = 0;
-  for (PassChain& c : chains) {
+  std::size_t bounded = 0;  // poses of the chains done so far, with their axis steps bounded
+  for (std::size_t i = 0; i < chains.size(); ++i) {
+    PassChain& c = chains[i];
     missed += assign_axes(part, c.poses, c.moves, o.axis);
     smooth_axes(c.poses, c.moves, o.smoothing);
-    over += bound_axis_steps(c, o.smoothing.max_step_rad, R);
+    const int still = bound_axis_steps(c, o.smoothing.max_step_rad, R, o.max_poses - bounded);
+    if (still < 0) return over_budget("with the tool-axis steps bounded by " + num(o.smoothing.max_step_rad) + " rad");
+    over += still;
+    bounded += c.poses.size();
   }
   if (missed > 0) {
     res.problems.push_back(problem("axis", missed,
@@ -271,6 +322,9 @@ PlanResult plan_finishing(const PartFaces& part, const Tool& tool, const PlanOpt
   }
 
   LinkResult linked = link_passes(part, R, chains, o.linking);
+  if (linked.path.poses.size() > o.max_poses) {
+    return over_budget(std::to_string(linked.path.poses.size()) + " poses with the links");
+  }
   res.path = std::move(linked.path);
   for (core::Diagnostic& d : linked.problems) {
     d.key = "linking." + d.key;

@@ -1,6 +1,6 @@
 # Tests of module post.
 helicam_test(post_tests
   LOCK rs274
-  SOURCES machine_test.cpp kinematics_test.cpp program_test.cpp gcode_test.cpp rs274_test.cpp
+  SOURCES machine_test.cpp kinematics_test.cpp program_test.cpp gcode_test.cpp rs274_test.cpp bounds_test.cpp
   DEPS helicam::post fmt::fmt)
 target_compile_definitions(post_tests PRIVATE HELICAM_RS274="/usr/bin/rs274")

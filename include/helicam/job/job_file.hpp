@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "helicam/drive/drive_design.hpp"
+#include "helicam/job/limits.hpp"
 #include "helicam/cad/carrier.hpp"
 #include "helicam/collision/check_toolpath.hpp"
 #include "helicam/collision/response.hpp"
@@ -59,6 +60,7 @@ struct Job {
   cad::CarrierOptions carrier;     ///< table [parts], keys carrier_*: the carrier's thickness and rims
   std::vector<NamedTool> tools;    ///< tables [[tool]]
   std::vector<Operation> operations;  ///< tables [[operation]], in file order
+  Limits limits;                      ///< table [limits]: resource bounds of every operation (defaults when absent)
 
   /// The tool an operation names (validated to exist).
   const toolpath::Tool& tool_of(const Operation& op) const;

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <string>
 
+#include "helicam/job/limits.hpp"
 #include "helicam/post/gcode.hpp"
 #include "helicam/post/machine.hpp"
 #include "helicam/post/program.hpp"
@@ -22,6 +23,8 @@ struct PostSettings {
   int tool_number = 1;              ///< T and H number, >= 1
   std::string tool_name;            ///< for comments
   double tip_tolerance_mm = 0.001;  ///< tool-tip deviation allowed where the post linearizes [mm], > 0
+  Limits limits;                    ///< max_blocks and max_gcode_bytes bound the program (max_poses is the planner's)
+  std::string operation;            ///< the operation posted, for a limit's error
 };
 
 struct Posted {
@@ -29,7 +32,8 @@ struct Posted {
   std::string gcode;
 };
 
-/// Posts a toolpath. Throws core::InvalidInput for a pose the machine cannot reach (naming pose and axis).
+/// Posts a toolpath. Throws core::InvalidInput for a pose the machine cannot reach (naming pose and axis) and
+/// for a program beyond settings.limits (naming the [limits] key).
 Posted post_toolpath(const toolpath::Toolpath& path, const post::Machine& machine, const PostSettings& settings,
                      const post::ProgramHeader& header);
 

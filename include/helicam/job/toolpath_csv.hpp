@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <string>
+#include <string_view>
 
 #include "helicam/toolpath/toolpath.hpp"
 
@@ -23,5 +24,8 @@ std::string toolpath_csv(const toolpath::Toolpath& path, const ToolpathOrigin& o
 /// Reads a toolpath file written by toolpath_csv. Throws core::IoError when it cannot be read and
 /// core::InvalidInput naming the file and line for anything malformed.
 toolpath::Toolpath read_toolpath_csv(const std::filesystem::path& path, ToolpathOrigin* origin = nullptr);
+
+/// Parses toolpath file text; `source` names it in diagnostics. Throws core::InvalidInput as read_toolpath_csv.
+toolpath::Toolpath parse_toolpath_csv(std::string_view text, const std::string& source, ToolpathOrigin* origin = nullptr);
 
 }  // namespace helicam::job

@@ -2,6 +2,7 @@
 /// \file G-code text from a machine program in the machine's dialect. Degrees appear only here. The
 /// caller writes the text with core::write_file_atomically.
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -25,7 +26,14 @@ struct Gcode {
   std::vector<std::size_t> motion_items;  ///< program item index of every emitted motion line, in order
 };
 
-/// The program text.
-Gcode emit_gcode(const MachineProgram& program, const Machine& machine, const ProgramHeader& header = {});
+struct GcodeOptions {
+  /// Most bytes of the text, >= 1: emission stops with core::InvalidInput (key "max_gcode_bytes") before the
+  /// text grows past it.
+  std::size_t max_bytes = 256'000'000;
+};
+
+/// The program text. Throws core::InvalidInput when it would exceed options.max_bytes.
+Gcode emit_gcode(const MachineProgram& program, const Machine& machine, const ProgramHeader& header = {},
+                 const GcodeOptions& options = {});
 
 }  // namespace helicam::post

@@ -4,6 +4,7 @@
 /// a rotary carries the part axis in joint mode, computed subdivision elsewhere), feeds (inverse time for
 /// rotary motion) and safe start and end blocks.
 
+#include <cstddef>
 #include <string>
 #include <variant>
 #include <vector>
@@ -38,6 +39,9 @@ struct ProgramOptions {
   IkOptions ik;                      ///< IK choice
   double tool_length_mm = 0.0;       ///< tool length for ToolLength::Post machines [mm]
   bool quantize_rotary = true;       ///< round rotaries to the dialect's decimals, then solve X Y Z for them
+  /// Most motion blocks of one program, >= 1: building stops with core::InvalidInput (key "max_blocks") before
+  /// it makes more, instead of exhausting memory on a tolerance the controller's interpolation cannot meet.
+  std::size_t max_blocks = 4'000'000;
 };
 
 struct ProgramStats {
@@ -55,7 +59,8 @@ struct MachineProgram {
   ProgramStats stats;
 };
 
-/// Builds the program. Throws core::InvalidInput for unreachable poses (naming the pose index and axis).
+/// Builds the program. Throws core::InvalidInput for unreachable poses (naming the pose index and axis) and for
+/// a program of more than options.max_blocks motion blocks.
 MachineProgram make_program(const MoveList& moves, const Machine& machine, const ProgramOptions& options = {});
 
 /// Tip and axis the controller passes through at t in [0, 1] between two block ends (part frame).

@@ -2,6 +2,7 @@
 /// \file The one-shot planner: finishing toolpath for a set of flanks of one part, with its reachability
 /// and every problem as data. Part frame, mm, rad.
 
+#include <cstddef>
 #include <optional>
 #include <vector>
 
@@ -31,7 +32,15 @@ struct PlanOptions {
   ToolAxisPolicy axis = FixedAxis{};            ///< tool-axis policy
   AxisSmoothing smoothing;                      ///< axis smoothing and the axis step bound
   LinkOptions linking;                          ///< links, retracts and rapids
+  /// Most poses the path may hold, >= 1: planning stops before it builds more, with a problem keyed "max_poses"
+  /// (ok = false), instead of exhausting memory on tolerances far tighter than a machine resolves.
+  std::size_t max_poses = 2'000'000;
 };
+
+/// Smallest scallop, chord and gouge tolerance the planner accepts [mm]: 1 nm, far below any machine's resolution.
+inline constexpr double kMinTolerance_mm = 1e-6;
+/// Smallest axis step bound the planner accepts [rad].
+inline constexpr double kMinAxisStep_rad = 1e-6;
 
 /// Every problem with the options for this tool and part: key = the field ("scallop_mm",
 /// "chord_tolerance_mm", "r_min_mm", "smoothing.max_step_rad", "linking.clearance_mm", ...).

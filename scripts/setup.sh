@@ -4,7 +4,8 @@
 # Usage: scripts/setup.sh
 # Besides the libraries it installs the outside programs the tests validate against:
 # FreeCAD's freecadcmd (STEP) and LinuxCNC's rs274 (G-code), and Slurm with munge for the job array test
-# (tests/slurm runs its own daemons on localhost, with its own configuration; it does not use the system services).
+# (tests/slurm runs its own daemons on localhost, with its own configuration; it does not use the system services),
+# and clang with libFuzzer for scripts/fuzz.sh.
 set -euo pipefail
 
 packages=(
@@ -15,6 +16,7 @@ packages=(
   xvfb xauth python3
   freecad-python3 linuxcnc-uspace
   slurmctld slurmd slurm-client munge
+  clang-14 libclang-rt-14-dev
 )
 
 missing=()

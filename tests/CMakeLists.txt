@@ -32,6 +32,12 @@ helicam_test(cli_tests
   DEPS nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_tests PRIVATE HELICAM_EXE="$<TARGET_FILE:helicam>")
 add_dependencies(cli_tests helicam)
+# Hardening of the program: the bad-input corpus (tests/data/bad/) and runs killed at random moments.
+helicam_test(cli_hardening_tests
+  SOURCES cli/bad_input_test.cpp cli/kill_test.cpp
+  DEPS nlohmann_json::nlohmann_json)
+target_compile_definitions(cli_hardening_tests PRIVATE HELICAM_EXE="$<TARGET_FILE:helicam>")
+add_dependencies(cli_hardening_tests helicam)
 
 add_subdirectory(mesh)
 add_subdirectory(cad)
@@ -40,3 +46,4 @@ add_subdirectory(collision)
 add_subdirectory(verify)
 add_subdirectory(preview)
 add_subdirectory(post)
+add_subdirectory(fuzz)

@@ -1,6 +1,6 @@
-// The only translation unit of the collision module that includes CGAL: AABB trees over the part's
-// triangles and over the obstacles' triangles, queried through custom traversal traits (bounded nearest,
-// collect-within-range and early-exit "anything closer than d?" for points and segments), with the exact face distances on top.
+// One of the two translation units of the collision module that include CGAL (with ball_index.cpp): AABB trees
+// over the part's triangles and over the obstacles' triangles, queried through custom traversal traits (bounded
+// nearest, collect-within-range and early-exit "anything closer than d?"), with the exact face distances on top.
 
 #include "helicam/collision/gouge_checker.hpp"
 
@@ -10,11 +10,7 @@
 #include <string>
 #include <utility>
 
-#include <CGAL/AABB_traits.h>
-#include <CGAL/AABB_tree.h>
-#include <CGAL/AABB_triangle_primitive.h>
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-
+#include "aabb_tree.hpp"
 #include "exact_distance.hpp"
 #include "geometry.hpp"
 #include "helicam/core/error.hpp"
@@ -23,17 +19,13 @@ namespace helicam::collision {
 
 namespace {
 
-using K = CGAL::Exact_predicates_inexact_constructions_kernel;
-using Triangle = K::Triangle_3;
-using TriangleIt = std::vector<Triangle>::const_iterator;
-using Primitive = CGAL::AABB_triangle_primitive<K, TriangleIt>;
-using Traits = CGAL::AABB_traits<K, Primitive>;
-using Tree = CGAL::AABB_tree<Traits>;
-using Node = CGAL::AABB_node<Traits>;
+using detail::lo_of;
+using detail::hi_of;
+using detail::Node;
+using detail::Primitive;
+using detail::TriangleSet;
+using K = detail::K;
 using Vec = Eigen::Vector3d;
-
-Vec lo_of(const CGAL::Bbox_3& b) { return {b.xmin(), b.ymin(), b.zmin()}; }
-Vec hi_of(const CGAL::Bbox_3& b) { return {b.xmax(), b.ymax(), b.zmax()}; }
 
 [[noreturn]] void invalid(const std::string& key, const std::string& message) {
   core::Diagnostic d;
@@ -41,32 +33,6 @@ Vec hi_of(const CGAL::Bbox_3& b) { return {b.xmax(), b.ymax(), b.zmax()}; }
   d.message = message;
   throw core::InvalidInput({d});
 }
-
-/// Triangles of one set of meshes with their CGAL copies and tree.
-struct TriangleSet {
-  std::vector<std::array<Vec, 3>> corners;
-  std::vector<Triangle> cgal;
-  std::vector<int> owner;  ///< obstacle index per triangle (obstacle set only)
-  Tree tree;
-
-  void add(const mesh::TriMesh& m, int owner_index) {
-    for (const auto& t : m.triangles) {
-      const Vec& a = m.vertices.at(static_cast<std::size_t>(t[0]));
-      const Vec& b = m.vertices.at(static_cast<std::size_t>(t[1]));
-      const Vec& c = m.vertices.at(static_cast<std::size_t>(t[2]));
-      corners.push_back({a, b, c});
-      cgal.emplace_back(K::Point_3(a.x(), a.y(), a.z()), K::Point_3(b.x(), b.y(), b.z()),
-                        K::Point_3(c.x(), c.y(), c.z()));
-      owner.push_back(owner_index);
-    }
-  }
-  void build() {
-    if (cgal.empty()) return;
-    tree.insert(cgal.cbegin(), cgal.cend());
-    tree.build();
-  }
-  std::size_t index(const Primitive& p) const { return static_cast<std::size_t>(p.id() - cgal.cbegin()); }
-};
 
 /// Nearest triangle to a point, within a shrinking bound.
 struct PointNearest {
@@ -108,23 +74,6 @@ struct PointCollect {
   }
   bool do_intersect(const Vec&, const Node& node) const {
     return detail::squared_distance_to_box(p, lo_of(node.bbox()), hi_of(node.bbox())) <= r2;
-  }
-};
-
-/// Early exit: is some triangle closer than d to a point?
-struct PointAny {
-  const TriangleSet* set;
-  Vec p;
-  double d2;
-  bool found = false;
-
-  bool go_further() const { return !found; }
-  void intersection(const Vec&, const Primitive& prim) {
-    const auto& t = set->corners[set->index(prim)];
-    if ((detail::closest_on_triangle(p, t[0], t[1], t[2]) - p).squaredNorm() < d2) found = true;
-  }
-  bool do_intersect(const Vec&, const Node& node) const {
-    return detail::squared_distance_to_box(p, lo_of(node.bbox()), hi_of(node.bbox())) < d2;
   }
 };
 
@@ -359,12 +308,6 @@ SegmentDistance GougeChecker::segment_distance_to_obstacles(const Vec& a, const 
 }
 bool GougeChecker::segment_near_part(const Vec& a, const Vec& b, double d_mm, double below_mm, double above_mm) const {
   return impl_->segment_near(impl_->part_set, a, b, d_mm, below_mm, above_mm);
-}
-bool GougeChecker::point_near_part(const Vec& p, double d_mm) const {
-  if (!(d_mm > 0.0)) return false;
-  PointAny traits{&impl_->part_set, p, d_mm * d_mm};
-  impl_->part_set.tree.traversal(p, traits);
-  return traits.found;
 }
 bool GougeChecker::segment_near_obstacles(const Vec& a, const Vec& b, double d_mm, double below_mm,
                                           double above_mm) const {

@@ -1,15 +1,13 @@
-// GougeChecker: exact distances through the mesh broad phase, signs, segment and point early exits, contracts.
+// GougeChecker: exact distances through the mesh broad phase, signs, segment distances, contracts.
 
 #include "helicam/collision/gouge_checker.hpp"
 
 #include <cmath>
-#include <random>
 
 #include <gtest/gtest.h>
 
 #include "collision_test_support.hpp"
 #include "helicam/core/error.hpp"
-#include "helicam/toolpath/drop_cutter.hpp"
 
 namespace helicam::collision {
 namespace {
@@ -117,38 +115,6 @@ TEST(GougeChecker, SegmentDistancesAndEarlyExitAgree) {
   // No obstacles: nothing is near.
   EXPECT_FALSE(g.checker->segment_near_obstacles(a, b, 100.0));
   EXPECT_FALSE(g.checker->segment_distance_to_obstacles(a, b, 100.0).found);
-}
-
-TEST(GougeChecker, PointEarlyExitAgreesWithTheMeshDistance) {
-  const auto& g = d2_gear();
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<double> radius(31.0, 44.0), angle(-3.14159, 3.14159), height(-1.0, 8.0);
-  for (int i = 0; i < 200; ++i) {
-    const double r = radius(rng), a = angle(rng);
-    const Vec p(r * std::cos(a), r * std::sin(a), height(rng));
-    const double d = g.checker->mesh_distance_to_part(p);
-    EXPECT_TRUE(g.checker->point_near_part(p, d * (1.0 + 1e-9) + 1e-12)) << i;
-    EXPECT_FALSE(g.checker->point_near_part(p, d * (1.0 - 1e-9))) << i;
-  }
-  EXPECT_FALSE(g.checker->point_near_part(Vec(37.0, 0.0, 3.0), 0.0));
-}
-
-TEST(GougeChecker, DroppedBallsClearTheMeshByItsDeviationAndLowerOnesDoNot) {
-  const auto& g = d2_gear();
-  const double R = 0.5;
-  const double tol = 2.0 * g.checker->mesh_deviation_mm();
-  int checked = 0;
-  for (int i = 0; i < 400; ++i) {
-    const double a = 0.0037 * i;
-    const auto c = toolpath::drop_ball(g.part, 37.0 * std::cos(a), 37.0 * std::sin(a), R);
-    ASSERT_TRUE(c.has_value());
-    EXPECT_FALSE(g.checker->point_near_part(c->center_mm, R - tol)) << i;
-    // 2 tol deeper along the contact normal: the mesh, within tol / 2 of the face, is nearer than R - tol.
-    const Vec n = (c->center_mm - c->contact_mm).normalized();
-    EXPECT_TRUE(g.checker->point_near_part(c->center_mm - 2.0 * tol * n, R - tol)) << i;
-    ++checked;
-  }
-  EXPECT_EQ(checked, 400);
 }
 
 TEST(GougeChecker, ObstaclesAreMeasuredOnTheirMesh) {

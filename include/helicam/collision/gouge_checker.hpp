@@ -96,12 +96,6 @@ class GougeChecker {
   /// Early exit: is some part triangle closer than d_mm to segment [a, b]? Stops at the first one found.
   bool segment_near_part(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double d_mm,
                          double below_mm = kUnbounded, double above_mm = kUnbounded) const;
-  /// Early exit: is some part triangle closer than d_mm to p, i.e. does the open ball of radius d_mm about p
-  /// meet the part mesh? Stops at the first triangle found. Mesh distances, not exact faces: a 3-axis gouge
-  /// check of a ball centre p against the mesh asks it with d_mm = R - tolerance, the tolerance above the
-  /// mesh's deviation (else true contacts read as gouges). Cheapest in path order (neighbouring queries
-  /// share the tree's nodes in cache).
-  bool point_near_part(const Eigen::Vector3d& p, double d_mm) const;
   /// Early exit: is some obstacle triangle closer than d_mm to segment [a, b]?
   bool segment_near_obstacles(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double d_mm,
                               double below_mm = kUnbounded, double above_mm = kUnbounded) const;

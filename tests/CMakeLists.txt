@@ -47,3 +47,10 @@ add_subdirectory(verify)
 add_subdirectory(preview)
 add_subdirectory(post)
 add_subdirectory(fuzz)
+
+# A sweep as a real Slurm job array on a one-node cluster on localhost, merged and compared with a local run
+# (tests/slurm/array_test.sh, docs/batch.md). Label slurm: `ctest -L slurm` runs it alone, `-LE slurm` leaves it
+# out. Needs root (skipped otherwise) and Debian's slurmctld, slurmd, slurm-client and munge (scripts/setup.sh).
+add_test(NAME slurm_array
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/array_test.sh $<TARGET_FILE:helicam> ${PROJECT_SOURCE_DIR})
+set_tests_properties(slurm_array PROPERTIES LABELS slurm RESOURCE_LOCK slurm TIMEOUT 300 SKIP_RETURN_CODE 77)

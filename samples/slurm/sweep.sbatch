@@ -51,5 +51,6 @@ for s in $SWEEPS; do sweeps+=(--sweep "$s"); done
 read -r -a extra <<<"${HELICAM_BATCH_ARGS-}"
 
 echo "sweep.sbatch: shard $K/$N on $(hostname -s), ${SLURM_CPUS_PER_TASK:-1} threads"
+# --plot none: a shard's plot would show only its own jobs; batch-merge draws the sweep's.
 exec "$HELICAM" batch "${jobs[@]}" "${sweeps[@]}" "${extra[@]}" \
-  --threads "${SLURM_CPUS_PER_TASK:-1}" --shard "$K/$N" --out "$OUT/shard-$K"
+  --threads "${SLURM_CPUS_PER_TASK:-1}" --plot none --shard "$K/$N" --out "$OUT/shard-$K"

@@ -250,7 +250,7 @@ array_id=${array_id%%;*}
 say "submitted array job $array_id (tasks 1-$shards)"
 merge_id=$(sbatch --parsable --dependency=afterany:"$array_id" --chdir="$tmp/out" \
   --output="$tmp/out/merge.out" --export=ALL \
-  --wrap='"$HELICAM" batch-merge "$OUT"/shard-* --out "$OUT/merged"') || fail "sbatch of the merge job failed"
+  --wrap='"$HELICAM" batch-merge "$OUT"/shard-* --plot none --out "$OUT/merged"') || fail "sbatch of the merge job failed"
 merge_id=${merge_id%%;*}
 say "submitted merge job $merge_id (after $array_id)"
 
@@ -277,6 +277,9 @@ while read -r line; do
 done <<<"$job_states"
 for k in $(seq 1 "$shards"); do
   [[ -f $OUT/shard-$k/summary.json ]] || fail "array task $k wrote no $OUT/shard-$k/summary.json"
+  indexes=$("$python" -c 'import json, sys; print(*[r["index"] for r in json.load(open(sys.argv[1]))["rows"]])' \
+    "$OUT/shard-$k/summary.json") || fail "cannot read $OUT/shard-$k/summary.json"
+  say "  shard $k/$shards (array task $k) ran the jobs of index ${indexes:-none}"
 done
 grep -q 'JobState=COMPLETED' <<<"$(scontrol -o show job "$merge_id")" ||
   fail "the merge job did not complete: $(cat "$OUT/merge.out" 2>/dev/null)"
@@ -284,16 +287,17 @@ grep -q 'JobState=COMPLETED' <<<"$(scontrol -o show job "$merge_id")" ||
 
 # ---- the same batch locally, in one piece
 set +e
-timeout "$local_timeout" "$helicam" batch "$job_file" --sweep "$sweep" --out "$tmp/local" >"$tmp/log/local.out" 2>&1
+timeout "$local_timeout" "$helicam" batch "$job_file" --sweep "$sweep" --plot none --out "$tmp/local" >"$tmp/log/local.out" 2>&1
 local_rc=$?
 set -e
 ((local_rc == 0 || local_rc == 4)) || fail "the local run of the batch exited $local_rc: $(tail -n 5 "$tmp/log/local.out")"
 
 cmp "$tmp/local/summary.csv" "$OUT/merged/summary.csv" ||
   fail "merged summary.csv differs from the local run's: $(diff "$tmp/local/summary.csv" "$OUT/merged/summary.csv" | head -n 20)"
-rows() { "$python" -c 'import json, sys; print(json.dumps(json.load(open(sys.argv[1]))["jobs"], sort_keys=True, indent=1))' "$1"; }
-local_rows=$(rows "$tmp/local/summary.json") || fail "cannot read the rows of $tmp/local/summary.json"
-merged_rows=$(rows "$OUT/merged/summary.json") || fail "cannot read the rows of $OUT/merged/summary.json"
-[[ $local_rows == "$merged_rows" ]] ||
-  fail "merged summary.json rows differ from the local run's: $(diff <(echo "$local_rows") <(echo "$merged_rows") | head -n 20)"
-say "PASSED: $(($(wc -l <"$tmp/local/summary.csv") - 1)) jobs in $shards shards, merged summary.csv and summary.json rows equal the local run's ($SECONDS s)"
+# summary.json: the whole document (the batch's description, with shard 1/1, every row, ok, failed), parsed.
+canonical() { "$python" -c 'import json, sys; print(json.dumps(json.load(open(sys.argv[1])), sort_keys=True, indent=1))' "$1"; }
+local_json=$(canonical "$tmp/local/summary.json") || fail "cannot read $tmp/local/summary.json"
+merged_json=$(canonical "$OUT/merged/summary.json") || fail "cannot read $OUT/merged/summary.json"
+[[ $local_json == "$merged_json" ]] ||
+  fail "merged summary.json differs from the local run's: $(diff <(echo "$local_json") <(echo "$merged_json") | head -n 20)"
+say "PASSED: $(($(wc -l <"$tmp/local/summary.csv") - 1)) jobs in $shards shards, merged summary.csv (bytes) and summary.json equal the local run's ($SECONDS s)"

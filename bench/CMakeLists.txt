@@ -5,3 +5,9 @@ target_link_libraries(helicam_bench PRIVATE helicam::collision helicam::toolpath
                                             helicam::verify benchmark::benchmark)
 target_compile_definitions(helicam_bench PRIVATE HELICAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 helicam_warnings(helicam_bench)
+
+# helicam's side of the OpenCAMLib comparison (bench/compare_opencamlib.py): 3-axis ball CL on a grid over one
+# wave of the D2 cam, exact, gouge-checked against the mesh it writes as STL for the peer.
+add_executable(helicam_cl_grid cl_grid.cpp wave_mesh.cpp cl_reference.cpp)
+target_link_libraries(helicam_cl_grid PRIVATE helicam::collision helicam::toolpath helicam::mesh fmt::fmt)
+helicam_warnings(helicam_cl_grid)

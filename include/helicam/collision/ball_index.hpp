@@ -23,8 +23,9 @@
 namespace helicam::collision {
 
 struct BallIndexOptions {
-  /// Cube-map cells per face edge for the normal groups, >= 1 (1: six groups, normals up to 54.7 deg apart).
-  int normal_cells = 16;
+  /// Cube-map cells per face edge for the normal groups, >= 1 (1: six groups, normals up to 54.7 deg apart; 64:
+  /// cells of under 1.8 deg). Every query scans the groups' world boxes, so more cells cost where normals spread.
+  int normal_cells = 64;
 };
 
 /// Owns the trees; queries are const and thread-safe. Build it once, before any parallel region.

@@ -14,6 +14,7 @@
 # The daemons are always stopped, on success, failure, interrupt, or if this script is killed (a watchdog
 # outside its process group stops them).
 set -euo pipefail
+export PATH=$PATH:/usr/sbin:/sbin # the daemons, munged and mungekey live there
 
 if [[ $# -lt 1 || $# -gt 2 ]]; then
   echo "usage: $0 HELICAM [SOURCE_DIR]" >&2
@@ -285,9 +286,11 @@ grep -q 'JobState=COMPLETED' <<<"$(scontrol -o show job "$merge_id")" ||
   fail "the merge job did not complete: $(cat "$OUT/merge.out" 2>/dev/null)"
 [[ -f $OUT/merged/summary.csv ]] || fail "the merge job wrote no $OUT/merged/summary.csv"
 
-# ---- the same batch locally, in one piece
+# ---- the same batch locally, in one piece (one job at a time on 2 threads, where the tasks had 1 thread each:
+# the results must not depend on it)
 set +e
-timeout "$local_timeout" "$helicam" batch "$job_file" --sweep "$sweep" --plot none --out "$tmp/local" >"$tmp/log/local.out" 2>&1
+timeout "$local_timeout" "$helicam" batch "$job_file" --sweep "$sweep" --plot none --jobs 1 --threads 2 \
+  --out "$tmp/local" >"$tmp/log/local.out" 2>&1
 local_rc=$?
 set -e
 ((local_rc == 0 || local_rc == 4)) || fail "the local run of the batch exited $local_rc: $(tail -n 5 "$tmp/log/local.out")"

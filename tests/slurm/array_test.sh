@@ -282,6 +282,9 @@ for k in $(seq 1 "$shards"); do
     "$OUT/shard-$k/summary.json") || fail "cannot read $OUT/shard-$k/summary.json"
   say "  shard $k/$shards (array task $k) ran the jobs of index ${indexes:-none}"
 done
+completed=$(grep 'ArrayTaskId=' <<<"$job_states" | grep -c 'JobState=COMPLETED' || true)
+((completed == shards)) || fail "$completed of the $shards array tasks completed (every job of the test passes" \
+  "its checks, so every task must exit 0): $(cat "$OUT"/slurm-*.out 2>/dev/null | tail -n 20)"
 grep -q 'JobState=COMPLETED' <<<"$(scontrol -o show job "$merge_id")" ||
   fail "the merge job did not complete: $(cat "$OUT/merge.out" 2>/dev/null)"
 [[ -f $OUT/merged/summary.csv ]] || fail "the merge job wrote no $OUT/merged/summary.csv"
@@ -293,7 +296,7 @@ timeout "$local_timeout" "$helicam" batch "$job_file" --sweep "$sweep" --plot no
   --out "$tmp/local" >"$tmp/log/local.out" 2>&1
 local_rc=$?
 set -e
-((local_rc == 0 || local_rc == 4)) || fail "the local run of the batch exited $local_rc: $(tail -n 5 "$tmp/log/local.out")"
+((local_rc == 0)) || fail "the local run of the batch exited $local_rc: $(tail -n 5 "$tmp/log/local.out")"
 
 cmp "$tmp/local/summary.csv" "$OUT/merged/summary.csv" ||
   fail "merged summary.csv differs from the local run's: $(diff "$tmp/local/summary.csv" "$OUT/merged/summary.csv" | head -n 20)"

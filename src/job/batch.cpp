@@ -1,0 +1,282 @@
+#include "helicam/job/batch.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+#include <mutex>
+#include <set>
+#include <thread>
+
+#include <fmt/format.h>
+
+#include "helicam/core/atomic_file.hpp"
+#include "helicam/core/error.hpp"
+#include "helicam/core/execution.hpp"
+#include "helicam/core/parallel.hpp"
+#include "staging.hpp"
+
+namespace helicam::job {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+/// The log a job of a batch writes in its folder; a folder holding it was made by a batch.
+constexpr const char* kJobLog = "helicam.log";
+
+std::string status_of(int exit_code) {
+  switch (exit_code) {
+    case 0: return "ok";
+    case 2: return "invalid";
+    case 3: return "file error";
+    case 4: return "failed";
+    case 1: return "internal error";
+    default: return exit_code < 0 ? fmt::format("killed by signal {}", -exit_code) : fmt::format("exit {}", exit_code);
+  }
+}
+
+/// The override value as JSON: numbers and booleans as such, strings without their quotes.
+json value_json(const std::string& toml_value) {
+  json parsed = json::parse(toml_value, nullptr, false);
+  if (!parsed.is_discarded() && (parsed.is_number() || parsed.is_boolean() || parsed.is_string())) return parsed;
+  return toml_value;
+}
+
+/// Results columns of a report, flattened: design figures, each operation's figures, totals.
+json results_of(const json& report) {
+  json r = json::object();
+  const json& d = report.at("design");
+  for (const char* key : {"U", "z_E", "z_O", "lambda", "h_mm", "R_f_mm", "R_a_mm"}) r[std::string("design.") + key] = d.at(key);
+  r["design.ratio_carrier_fixed"] = d.at("ratios").at("carrier_fixed");
+  r["design.mean_teeth_on_working_flank"] = d.at("meshing").at("mean_teeth_on_working_flank");
+  r["design.max_tooth_length_variation_mm"] = d.at("meshing").at("max_tooth_length_variation_mm");
+  r["design.jam_margin_deg"] = d.at("jam_margin_deg");
+  r["design.slot_wall_R_f_mm"] = d.at("slot_wall_mm").at("R_f");
+  r["design.velocity_jump_mm_per_rad"] = d.at("velocity_jump_mm_per_rad");
+  double time_min = 0.0;
+  long long blocks = 0;
+  for (const json& op : report.at("operations")) {
+    const std::string p = op.at("name").get<std::string>() + ".";
+    r[p + "ok"] = op.at("ok").get<bool>() ? 1 : 0;
+    for (const char* key : {"passes", "poses", "blocks", "cut_length_mm", "machining_time_min", "min_band_fraction",
+                            "max_root_residual_mm", "worst_gouge_mm", "min_body_clearance_mm", "gcode_bytes"}) {
+      if (op.contains(key) && op.at(key).is_number()) r[p + key] = op.at(key);
+    }
+    if (op.value("verified", false)) {
+      for (const char* key : {"simulated_max_gouge_mm", "simulated_max_scallop_mm", "simulated_root_residual_mm"}) {
+        r[p + key] = op.at(key);
+      }
+    }
+    time_min += op.value("machining_time_min", 0.0);
+    blocks += op.value("blocks", 0LL);
+  }
+  r["total.machining_time_min"] = time_min;
+  r["total.blocks"] = blocks;
+  return r;
+}
+
+std::string csv_field(const json& v) {
+  if (v.is_null()) return "";
+  if (v.is_number_float()) return fmt::format("{}", v.get<double>());
+  std::string text = v.is_string() ? v.get<std::string>() : v.dump();
+  if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return quoted + "\"";
+}
+
+/// Prepares out_dir/<id>: created, or emptied when an earlier batch made it.
+fs::path job_folder(const fs::path& out_dir, const BatchEntry& e) {
+  const fs::path dir = out_dir / e.id;
+  if (fs::exists(dir)) {
+    if (!fs::exists(dir / kJobLog) && !fs::exists(dir / "report.json")) {
+      throw core::InvalidInput({{"", "--out", 0, 0, dir.string(),
+                                 "exists and is not a job folder of an earlier helicam batch; choose another --out"}});
+    }
+    fs::remove_all(dir);
+  }
+  fs::create_directories(dir);
+  return dir;
+}
+
+}  // namespace
+
+json batch_description(const std::vector<fs::path>& job_files, const std::vector<Sweep>& sweeps, std::size_t total_jobs,
+                       const Shard& shard) {
+  json files = json::array();
+  for (const auto& f : job_files) files.push_back(f.generic_string());
+  json swept = json::array();
+  for (const Sweep& s : sweeps) {
+    json values = json::array();
+    for (const auto& v : s.values) values.push_back(value_json(v));
+    swept.push_back({{"key", s.key}, {"values", values}});
+  }
+  return {{"job_files", files}, {"sweeps", swept}, {"jobs", total_jobs}, {"shard", {{"k", shard.k}, {"n", shard.n}}}};
+}
+
+json summary_row(const BatchEntry& entry, const JobOutcome& outcome) {
+  json parameters = json::object();
+  for (const KeyOverride& o : entry.overrides) parameters[o.key] = value_json(o.value);
+  json row = {{"index", entry.index},
+              {"id", entry.id},
+              {"job", entry.job_file.generic_string()},
+              {"parameters", parameters},
+              {"status", status_of(outcome.exit_code)},
+              {"exit_code", outcome.exit_code},
+              {"errors", outcome.errors},
+              {"results", json::object()}};
+  if (outcome.report) {
+    try {
+      row["results"] = results_of(*outcome.report);
+    } catch (const json::exception& e) {
+      row["errors"].push_back(fmt::format("report.json lacks a figure: {}", e.what()));
+    }
+  }
+  return row;
+}
+
+json run_batch(const std::vector<BatchEntry>& entries, const json& description, const fs::path& out_dir,
+               const BatchOptions& options, const JobRunner& runner) {
+  const std::vector<BatchEntry> mine = shard_entries(entries, options.shard);
+  { const Staging probe(out_dir); }  // out_dir can be written: checked before any job runs
+  std::vector<fs::path> folders;
+  for (const BatchEntry& e : mine) folders.push_back(job_folder(out_dir, e));
+
+  const int threads = core::resolve_threads(options.threads);
+  const int jobs = std::max(1, std::min<int>(options.jobs > 0 ? options.jobs : threads, static_cast<int>(mine.size())));
+  const int threads_per_job = std::max(1, threads / jobs);
+  static const std::atomic<bool> never{false};
+  const std::atomic<bool>& stop = options.stop ? *options.stop : never;
+
+  std::vector<json> rows(mine.size());
+  std::atomic<std::size_t> next{0};
+  std::mutex done_mutex;
+  int done = 0;
+  const auto work = [&] {
+    for (;;) {
+      if (stop.load()) return;
+      const std::size_t i = next.fetch_add(1);
+      if (i >= mine.size()) return;
+      const auto t0 = std::chrono::steady_clock::now();
+      JobOutcome outcome;
+      try {
+        outcome = runner(mine[i], folders[i], threads_per_job, stop);
+      } catch (const std::exception& e) {
+        outcome.exit_code = 1;
+        outcome.errors = {e.what()};
+      }
+      rows[i] = summary_row(mine[i], outcome);
+      const std::lock_guard<std::mutex> lock(done_mutex);
+      ++done;
+      if (options.on_done) {
+        options.on_done({mine[i], rows[i], done, static_cast<int>(mine.size()),
+                         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()});
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < jobs; ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  if (stop.load()) throw core::Cancelled();
+
+  int failed = 0;
+  for (const json& row : rows) failed += row.at("exit_code").get<int>() != 0 ? 1 : 0;
+  json summary = {{"batch", description}, {"rows", rows}, {"ok", failed == 0}, {"failed", failed}};
+  write_summary(out_dir, summary);
+  return summary;
+}
+
+std::string summary_csv(const json& summary) {
+  std::vector<std::string> params;
+  std::vector<std::string> results;
+  std::set<std::string> seen_params;
+  std::set<std::string> seen_results;
+  for (const json& row : summary.at("rows")) {
+    for (const auto& [k, v] : row.at("parameters").items()) {
+      if (seen_params.insert(k).second) params.push_back(k);
+    }
+  }
+  // Results: the design's first, then the operations' (by name), the totals last; a swept key is its own column.
+  for (const json& row : summary.at("rows")) {
+    for (const auto& [k, v] : row.at("results").items()) {
+      if (!seen_params.contains(k) && seen_results.insert(k).second) results.push_back(k);
+    }
+  }
+  const auto group = [](const std::string& c) { return c.rfind("design.", 0) == 0 ? 0 : c.rfind("total.", 0) == 0 ? 2 : 1; };
+  std::stable_sort(results.begin(), results.end(), [&](const std::string& a, const std::string& b) {
+    return group(a) != group(b) ? group(a) < group(b) : a < b;
+  });
+  std::string out = "index,id,job,status,exit_code";
+  for (const auto& p : params) out += "," + csv_field(p);
+  for (const auto& r : results) out += "," + csv_field(r);
+  out += ",error\n";
+  for (const json& row : summary.at("rows")) {
+    out += fmt::format("{},{},{},{},{}", row.at("index").get<int>(), csv_field(row.at("id")), csv_field(row.at("job")),
+                       csv_field(row.at("status")), row.at("exit_code").get<int>());
+    for (const auto& p : params) out += "," + (row.at("parameters").contains(p) ? csv_field(row.at("parameters").at(p)) : "");
+    for (const auto& r : results) out += "," + (row.at("results").contains(r) ? csv_field(row.at("results").at(r)) : "");
+    std::string errors;
+    for (const json& e : row.at("errors")) errors += (errors.empty() ? "" : " | ") + e.get<std::string>();
+    out += "," + csv_field(errors) + "\n";
+  }
+  return out;
+}
+
+json merge_summaries(const std::vector<json>& shards, const std::vector<std::string>& sources) {
+  const auto bad = [&](std::size_t i, std::string message) {
+    throw core::InvalidInput({{i < sources.size() ? sources[i] : "", "", 0, 0, "", std::move(message)}});
+  };
+  if (shards.empty()) bad(0, "no shard summaries to merge");
+  json description;
+  std::set<int> ks;
+  std::map<int, json> rows;
+  int n = 0;
+  for (std::size_t i = 0; i < shards.size(); ++i) {
+    const json& s = shards[i];
+    if (!s.is_object() || !s.contains("batch") || !s.contains("rows") || !s.at("rows").is_array()) {
+      bad(i, "not a summary.json of helicam batch");
+    }
+    json d = s.at("batch");
+    const int k = d.at("shard").at("k").get<int>();
+    const int shard_n = d.at("shard").at("n").get<int>();
+    d.erase("shard");
+    if (i == 0) {
+      description = d;
+      n = shard_n;
+    } else if (d != description || shard_n != n) {
+      bad(i, fmt::format("is a shard of another batch than {} (job files, sweeps or shard count differ)", sources[0]));
+    }
+    if (!ks.insert(k).second) bad(i, fmt::format("shard {}/{} is given twice", k, n));
+    for (const json& row : s.at("rows")) {
+      const int index = row.at("index").get<int>();
+      if (index % n != k - 1) bad(i, fmt::format("row {} does not belong to shard {}/{}", index, k, n));
+      rows[index] = row;
+    }
+  }
+  std::string missing;
+  for (int k = 1; k <= n; ++k) {
+    if (!ks.contains(k)) missing += (missing.empty() ? "" : ", ") + fmt::format("{}/{}", k, n);
+  }
+  if (!missing.empty()) bad(0, fmt::format("shards missing: {}", missing));
+  const auto total = description.at("jobs").get<std::size_t>();
+  if (rows.size() != total) bad(0, fmt::format("the shards hold {} of the batch's {} jobs", rows.size(), total));
+  description["shard"] = {{"k", 1}, {"n", 1}};
+  json merged_rows = json::array();
+  int failed = 0;
+  for (auto& [index, row] : rows) {
+    failed += row.at("exit_code").get<int>() != 0 ? 1 : 0;
+    merged_rows.push_back(std::move(row));
+  }
+  return {{"batch", description}, {"rows", merged_rows}, {"ok", failed == 0}, {"failed", failed}};
+}
+
+void write_summary(const fs::path& out_dir, const json& summary) {
+  Staging staging(out_dir);
+  core::write_file_atomically(staging.file("summary.json"), summary.dump(1) + "\n");
+  core::write_file_atomically(staging.file("summary.csv"), summary_csv(summary));
+  staging.publish();
+}
+
+}  // namespace helicam::job

@@ -58,7 +58,7 @@ TEST(BatchCommand, SixJobsOneInvalidDesign) {
   EXPECT_EQ(bad["status"], "invalid");
   ASSERT_FALSE(bad["errors"].empty());
   EXPECT_NE(bad["errors"][0].get<std::string>().find("design.lambda = 1.0"), std::string::npos) << bad.dump();
-  EXPECT_NE(bad["errors"][0].get<std::string>().find("--sweep design.lambda=1.0"), std::string::npos) << bad.dump();
+  EXPECT_NE(bad["errors"][0].get<std::string>().find("--set design.lambda=1.0"), std::string::npos) << bad.dump();
   EXPECT_NE(r.err.find("0005-batch-slurm-lambda=1.0: invalid"), std::string::npos) << r.err;
 
   // The row of lambda = 0.65 holds what a single run of that design reports, and its folder the same files.
@@ -98,10 +98,39 @@ TEST(BatchCommand, MergedShardsEqualTheLocalRun) {
   EXPECT_EQ(slurp(merged / "summary.json"), slurp(whole / "summary.json"));
   EXPECT_EQ(json::parse(slurp(whole / "summary.json"))["rows"].size(), 6u);
   // A missing shard is named.
-  const auto incomplete = run_command(kExe + " batch-merge " + fresh_dir("shard1").string() + " --out " +
-                                          fresh_dir("merged2").string(),
+  const fs::path merged2 = fresh_dir("merged2");
+  const auto incomplete = run_command(kExe + " batch-merge " + (fs::temp_directory_path() / "helicam-batch-cli-shard1").string() +
+                                          " --out " + merged2.string(),
                                       kSource);
-  EXPECT_EQ(incomplete.exit_code, 2);
+  EXPECT_EQ(incomplete.exit_code, 2) << incomplete.err;
+  EXPECT_NE(incomplete.err.find("shards missing: 2/4, 3/4, 4/4"), std::string::npos) << incomplete.err;
+  EXPECT_FALSE(fs::exists(merged2 / "summary.csv"));
+}
+
+TEST(BatchCommand, PlotsTheSummaryAgainstTheSweptKey) {
+  const fs::path out = fresh_dir("plot");
+  const auto r = run_command("xvfb-run -a -s '-screen 0 1024x768x24' " + kExe + " batch " + kJob +
+                                 " --sweep design.lambda=0.6:0.7:0.05 -q --out " + out.string(),
+                             kSource);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_TRUE(fs::exists(out / "plot.png")) << r.err;
+  // A PNG, 1000 px wide, one 260 px panel per default column: teeth on the working flank, root residual, time.
+  std::ifstream png(out / "plot.png", std::ios::binary);
+  unsigned char header[24] = {};
+  png.read(reinterpret_cast<char*>(header), sizeof header);
+  EXPECT_EQ(std::string(reinterpret_cast<char*>(header + 1), 3), "PNG");
+  const auto be32 = [&](int at) { return (header[at] << 24) | (header[at + 1] << 16) | (header[at + 2] << 8) | header[at + 3]; };
+  EXPECT_EQ(be32(16), 1000);
+  EXPECT_EQ(be32(20), 3 * 260);
+  // Without a display the summary is still written and the plot is skipped with a warning that says why.
+  const fs::path headless = fresh_dir("plot-headless");
+  const auto h = run_command("env -u DISPLAY " + kExe + " batch " + kJob + " --sweep design.lambda=0.6:0.7:0.05 --out " +
+                                 headless.string(),
+                             kSource);
+  EXPECT_EQ(h.exit_code, 0) << h.err;
+  EXPECT_TRUE(fs::exists(headless / "summary.csv"));
+  EXPECT_FALSE(fs::exists(headless / "plot.png"));
+  EXPECT_NE(h.err.find("xvfb-run"), std::string::npos) << h.err;
 }
 
 TEST(BatchCommand, BadUsageIsExitTwoBeforeAnyJobRuns) {
@@ -149,7 +178,9 @@ TEST(RunCommand, OutputsAreByteIdenticalWhateverTheThreadCount) {
   const auto files = files_under(one);
   EXPECT_GT(files.size(), 10u);
   EXPECT_EQ(files, files_under(two));
-  EXPECT_EQ(a.out, b.out);
+  std::string table = a.out;
+  table.replace(table.find(one.string()), one.string().size(), two.string());
+  EXPECT_EQ(table, b.out);
 }
 
 TEST(RunCommand, CtrlCStopsAtAStepBoundaryAndPublishesNothing) {

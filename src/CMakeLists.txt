@@ -24,12 +24,13 @@ add_subdirectory(preview)
 
 helicam_module(job
   SOURCES job/job_file.cpp job/report_json.cpp job/staging.cpp job/cad_export.cpp
-          job/toolpath_csv.cpp job/posting.cpp job/limits.cpp job/run.cpp
+          job/toolpath_csv.cpp job/posting.cpp job/limits.cpp job/run.cpp job/sweep.cpp job/batch.cpp
   PUBLIC_DEPS helicam::surface helicam::cad helicam::toolpath helicam::collision helicam::verify helicam::post
               helicam::preview nlohmann_json::nlohmann_json
   PRIVATE_DEPS helicam::mesh helicam_toml_reader fmt::fmt)
 target_compile_definitions(helicam_job PRIVATE HELICAM_POSTPROCESSORS_DIR="${PROJECT_SOURCE_DIR}/postprocessors")
-add_executable(helicam cli/main.cpp cli/cmd_design.cpp cli/cmd_cad.cpp cli/cmd_run.cpp cli/cmd_post.cpp)
+add_executable(helicam cli/main.cpp cli/cmd_design.cpp cli/cmd_cad.cpp cli/cmd_run.cpp cli/cmd_post.cpp
+  cli/cmd_batch.cpp cli/progress.cpp cli/child_run.cpp)
 target_link_libraries(helicam PRIVATE helicam::job CLI11::CLI11 spdlog::spdlog fmt::fmt)
 helicam_warnings(helicam)
 target_compile_definitions(helicam PRIVATE HELICAM_VERSION="${PROJECT_VERSION}")

@@ -2,13 +2,20 @@
 # LOCK names a resource the suite's tests must not share with other tests running at the same time (ctest -j):
 # "rs274" for every test that runs LinuxCNC's interpreter, which crashes when two instances run at once.
 function(helicam_test name)
-  cmake_parse_arguments(T "" "LOCK" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(T "" "LOCK" "SOURCES;DEPS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_DEPS} GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE HELICAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   helicam_warnings(${name})
+  set(properties)
   if(T_LOCK)
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES RESOURCE_LOCK ${T_LOCK})
+    list(APPEND properties RESOURCE_LOCK ${T_LOCK})
+  endif()
+  if(T_LABELS)
+    list(APPEND properties LABELS ${T_LABELS})
+  endif()
+  if(properties)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${properties})
   else()
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
   endif()
@@ -24,14 +31,22 @@ helicam_test(surface_tests
   SOURCES surface/helicoid_flank_test.cpp surface/part_faces_test.cpp surface/tip_rounding_test.cpp
   DEPS helicam::surface)
 helicam_test(job_tests
-  SOURCES job/job_file_test.cpp job/report_json_test.cpp
+  SOURCES job/job_file_test.cpp job/report_json_test.cpp job/sweep_test.cpp job/batch_test.cpp
   DEPS helicam::job)
 helicam_test(cli_tests
   LOCK rs274
-  SOURCES cli/design_command_test.cpp cli/cad_command_test.cpp cli/run_command_test.cpp
+  SOURCES cli/design_command_test.cpp cli/cad_command_test.cpp cli/run_command_test.cpp cli/batch_command_test.cpp
   DEPS nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_tests PRIVATE HELICAM_EXE="$<TARGET_FILE:helicam>")
 add_dependencies(cli_tests helicam)
+# The bundled samples end to end (label e2e): the longest tests, about a minute each.
+helicam_test(e2e_tests
+  LOCK rs274
+  LABELS e2e
+  SOURCES cli/sample_e2e_test.cpp
+  DEPS nlohmann_json::nlohmann_json)
+target_compile_definitions(e2e_tests PRIVATE HELICAM_EXE="$<TARGET_FILE:helicam>")
+add_dependencies(e2e_tests helicam)
 # Hardening of the program: the bad-input corpus (tests/data/bad/) and runs killed at random moments.
 helicam_test(cli_hardening_tests
   SOURCES cli/bad_input_test.cpp cli/kill_test.cpp

@@ -5,6 +5,8 @@
 #include <spdlog/spdlog.h>
 
 #include "commands.hpp"
+#include "interrupt.hpp"
+#include "progress.hpp"
 #include "helicam/job/job_file.hpp"
 #include "helicam/job/run.hpp"
 
@@ -49,6 +51,11 @@ void add_common(CLI::App* cmd, RunOptions& options) {
   cmd->add_flag("--png", options.png, "Also render DIR/preview_<operation>.png (needs an X display: use xvfb-run)");
   cmd->add_option("--width", options.width_px, "PNG width [px]")->capture_default_str();
   cmd->add_option("--height", options.height_px, "PNG height [px]")->capture_default_str();
+  cmd->add_option("--threads", options.threads, "Threads for checking and simulation (0: all cores); outputs are the same")
+      ->check(CLI::Range(0, 1024))
+      ->capture_default_str();
+  cmd->add_option("--set", options.set, "KEY=VALUE: replace a job-file key, e.g. design.lambda=0.65, "
+                                        "operation.cam_finish.scallop_mm=0.001 (repeatable)");
   cmd->add_option("--color-by", options.color_by,
                   "Toolpath array the PNG colours by: feed_kind, pass, move_kind, flank, contact_r_mm, gouge, ...")
       ->capture_default_str();
@@ -64,13 +71,24 @@ job::RunOptions job_options(const RunOptions& o) {
   return r;
 }
 
-int run_job_command(const std::string& job_file, const std::string& out_dir, const job::RunOptions& options) {
-  const job::Job job = job::read_job_file(job_file);
+int run_job_command(const RunOptions& cli, job::RunOptions options) {
+  std::vector<job::KeyOverride> overrides;
+  for (const std::string& s : cli.set) overrides.push_back(job::parse_override(s, "--set"));
+  const job::Job job = job::read_job_file(cli.job_file, overrides);
+  const std::string& out_dir = cli.out_dir;
   if (job.operations.empty()) {
     throw core::InvalidInput({{job.source, "operation", 0, 0, "",
                                "the job has no [[operation]]: nothing to run (helicam design and helicam cad need none)"}});
   }
-  const job::RunResult result = job::run_job(job, out_dir, options);
+  install_interrupt_handlers();
+  job::RunResult result;
+  {
+    ProgressDisplay progress(!cli.quiet);
+    options.execution.threads = cli.threads;
+    options.execution.stop = &stop_requested;
+    options.execution.on_step = [&](const core::StepInfo& step) { progress.step(step); };
+    result = job::run_job(job, out_dir, options);
+  }
   const std::string out = summary_table(job, out_dir, result);
   std::fwrite(out.data(), 1, out.size(), stdout);
   for (const job::OperationSummary& s : result.operations) {
@@ -94,7 +112,7 @@ CLI::App* add_verify_command(CLI::App& app, RunOptions& options) {
 int run_verify(const RunOptions& options) {
   job::RunOptions r = job_options(options);
   r.verify_all = true;
-  return run_job_command(options.job_file, options.out_dir, r);
+  return run_job_command(options, r);
 }
 
 CLI::App* add_preview_command(CLI::App& app, RunOptions& options) {
@@ -107,7 +125,7 @@ CLI::App* add_preview_command(CLI::App& app, RunOptions& options) {
 int run_preview(const RunOptions& options) {
   job::RunOptions r = job_options(options);
   r.post = false;
-  return run_job_command(options.job_file, options.out_dir, r);
+  return run_job_command(options, r);
 }
 
 CLI::App* add_run_command(CLI::App& app, RunOptions& options) {
@@ -117,6 +135,6 @@ CLI::App* add_run_command(CLI::App& app, RunOptions& options) {
   return cmd;
 }
 
-int run_run(const RunOptions& options) { return run_job_command(options.job_file, options.out_dir, job_options(options)); }
+int run_run(const RunOptions& options) { return run_job_command(options, job_options(options)); }
 
 }  // namespace helicam::cli

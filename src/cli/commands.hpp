@@ -2,6 +2,7 @@
 // Subcommands of the helicam program: one options struct and one run function per subcommand.
 
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -38,7 +39,36 @@ struct RunOptions {
   int width_px = 1024;              ///< PNG width
   int height_px = 768;              ///< PNG height
   std::string color_by = "feed_kind";  ///< toolpath array the PNG colours by
+  int threads = 0;                  ///< threads for checking and simulation, 0: all cores (outputs do not depend on it)
+  std::vector<std::string> set;     ///< KEY=VALUE overrides of job-file keys (--set)
+  bool quiet = false;               ///< no progress display (-q)
 };
+
+struct BatchOptions {
+  std::vector<std::string> job_files;  ///< the batch's job files
+  std::string out_dir;                 ///< DIR/<id>/ per job, DIR/summary.csv, summary.json, plot.png
+  std::vector<std::string> sweeps;     ///< --sweep specs; several make a grid
+  int jobs = 0;                        ///< jobs at once, 0: one per thread
+  int threads = 0;                     ///< threads in all, 0: all cores
+  std::string shard;                   ///< "K/N", empty: the whole batch
+  bool verify = false;                 ///< run helicam verify for each job
+  std::string plot;                    ///< columns to plot, empty: the defaults, "none": no plot
+};
+
+/// Registers `helicam batch`.
+CLI::App* add_batch_command(CLI::App& app, BatchOptions& options);
+/// Runs it: exit 0 when every job is ok, 4 when one failed (its row says why), 2 for bad usage.
+int run_batch_command(const BatchOptions& options, bool quiet);
+
+struct BatchMergeOptions {
+  std::vector<std::string> shard_dirs;  ///< output folders of helicam batch --shard K/N
+  std::string out_dir;                  ///< where the merged summary goes
+  std::string plot;                     ///< as BatchOptions::plot
+};
+
+/// Registers `helicam batch-merge`.
+CLI::App* add_batch_merge_command(CLI::App& app, BatchMergeOptions& options);
+int run_batch_merge(const BatchMergeOptions& options);
 
 /// Registers `helicam run`.
 CLI::App* add_run_command(CLI::App& app, RunOptions& options);

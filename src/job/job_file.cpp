@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <map>
+#include <optional>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -24,10 +26,20 @@ using core::Diagnostic;
 
 constexpr std::size_t kMaxJobFileBytes = 1 << 20;  // job files are a few hundred bytes; refuse anything huge
 const std::vector<std::string> kTables = {"design", "parts", "tool", "operation", "limits"};
+// The keys each table allows: the readers reject others, and overrides (--set, sweeps) are checked against them.
+const std::vector<std::string> kDesignKeys = {"U", "z_E", "z_O", "lambda", "h_mm", "R_f_mm", "R_a_mm", "hand",
+                                              "tooth_width_deg", "friction_coefficient"};
+const std::vector<std::string> kToolKeys = {"name", "radius_mm", "flute_length_mm", "taper_angle_deg", "neck_radius_mm",
+                                            "neck_length_mm", "shank_radius_mm", "shank_length_mm", "holder"};
+const std::vector<std::string> kOperationKeys = {"name", "part", "tool", "strategy", "ordering", "flanks", "scallop_mm", "chord_tolerance_mm",
+    "pencil_passes", "r_min_mm", "r_max_mm", "axis", "lead_deg", "tilt_deg", "max_axis_step_deg",
+    "rapids", "clearance_mm", "retract_mm", "lead_radius_mm", "feed_mm_per_min",
+    "rapid_mm_per_min", "on_gouge", "gouge_tolerance_mm", "body_clearance_mm", "verify",
+    "verify_cell_mm", "verify_allowance_mm", "machine", "post_tolerance_mm", "spindle_rpm",
+    "tool_number"};
 
 drive::DesignSpec read_design(TableReader& t) {
-  t.reject_unknown({"U", "z_E", "z_O", "lambda", "h_mm", "R_f_mm", "R_a_mm", "hand", "tooth_width_deg",
-                    "friction_coefficient"});
+  t.reject_unknown(kDesignKeys);
   drive::DesignSpec s;
   s.U = t.integer("U", "waves on the wave generator, an integer >= 1");
   s.z_E = t.integer("z_E", "teeth on the end face gear, an integer > U");
@@ -46,27 +58,38 @@ drive::DesignSpec read_design(TableReader& t) {
   return s;
 }
 
+/// A length key of [parts] and the field it sets.
+struct PartsKey {
+  const char* name;
+  double* field;
+};
+
+std::vector<PartsKey> parts_keys(surface::PartBodyOptions& o, cad::CarrierOptions& carrier) {
+  return {{"cam_base_mm", &o.cam_base_mm},
+          {"gear_base_mm", &o.gear_base_mm},
+          {"tooth_body_mm", &o.tooth_body_mm},
+          {"cam_crest_truncation_mm", &o.cam_crest_truncation_mm},
+          {"gear_crest_truncation_mm", &o.gear_crest_truncation_mm},
+          {"cam_root_clearance_mm", &o.cam_root_clearance_mm},
+          {"gear_root_clearance_mm", &o.gear_root_clearance_mm},
+          {"tooth_tip_radius_mm", &o.tooth_tip_radius_mm},
+          {"carrier_thickness_mm", &carrier.thickness_mm},
+          {"carrier_inner_rim_mm", &carrier.inner_rim_mm},
+          {"carrier_outer_rim_mm", &carrier.outer_rim_mm}};
+}
+
+std::vector<std::string> parts_key_names() {
+  surface::PartBodyOptions o;
+  cad::CarrierOptions carrier;
+  std::vector<std::string> names;
+  for (const PartsKey& k : parts_keys(o, carrier)) names.emplace_back(k.name);
+  return names;
+}
+
 surface::PartBodyOptions read_parts(TableReader& t, cad::CarrierOptions& carrier) {
   surface::PartBodyOptions o;
-  struct Key {
-    const char* name;
-    double* field;
-  };
-  const Key keys[] = {{"cam_base_mm", &o.cam_base_mm},
-                      {"gear_base_mm", &o.gear_base_mm},
-                      {"tooth_body_mm", &o.tooth_body_mm},
-                      {"cam_crest_truncation_mm", &o.cam_crest_truncation_mm},
-                      {"gear_crest_truncation_mm", &o.gear_crest_truncation_mm},
-                      {"cam_root_clearance_mm", &o.cam_root_clearance_mm},
-                      {"gear_root_clearance_mm", &o.gear_root_clearance_mm},
-                      {"tooth_tip_radius_mm", &o.tooth_tip_radius_mm},
-                      {"carrier_thickness_mm", &carrier.thickness_mm},
-                      {"carrier_inner_rim_mm", &carrier.inner_rim_mm},
-                      {"carrier_outer_rim_mm", &carrier.outer_rim_mm}};
-  std::vector<std::string> names;
-  for (const Key& k : keys) names.emplace_back(k.name);
-  t.reject_unknown(names);
-  for (const Key& k : keys) *k.field = t.number(k.name, "a length in mm").value_or(*k.field);
+  t.reject_unknown(parts_key_names());
+  for (const PartsKey& k : parts_keys(o, carrier)) *k.field = t.number(k.name, "a length in mm").value_or(*k.field);
   return o;
 }
 
@@ -116,8 +139,7 @@ std::vector<NamedTool> read_tools(const toml::array* tables, std::string_view te
     const toml::table* table = (*tables)[i].as_table();
     if (!table) continue;  // a TOML array of tables only holds tables
     TableReader t(*table, fmt::format("tool[{}]", i), text, source, problems);
-    t.reject_unknown({"name", "radius_mm", "flute_length_mm", "taper_angle_deg", "neck_radius_mm", "neck_length_mm",
-                      "shank_radius_mm", "shank_length_mm", "holder"});
+    t.reject_unknown(kToolKeys);
     NamedTool named;
     t.require("name", "the name operations refer to");
     t.require("radius_mm", "the ball radius in mm");
@@ -182,12 +204,7 @@ std::vector<Operation> read_operations(const toml::array* tables, const Job& job
     const toml::table* table = (*tables)[i].as_table();
     if (!table) continue;
     TableReader t(*table, fmt::format("operation[{}]", i), text, source, problems);
-    t.reject_unknown({"name", "part", "tool", "strategy", "ordering", "flanks", "scallop_mm", "chord_tolerance_mm",
-                      "pencil_passes", "r_min_mm", "r_max_mm", "axis", "lead_deg", "tilt_deg", "max_axis_step_deg",
-                      "rapids", "clearance_mm", "retract_mm", "lead_radius_mm", "feed_mm_per_min",
-                      "rapid_mm_per_min", "on_gouge", "gouge_tolerance_mm", "body_clearance_mm", "verify",
-                      "verify_cell_mm", "verify_allowance_mm", "machine", "post_tolerance_mm", "spindle_rpm",
-                      "tool_number"});
+    t.reject_unknown(kOperationKeys);
     t.require("name", "names the operation's output files");
     t.require("part", "\"wave_generator\", \"end_face_gear\", \"tooth_front_end\" or \"tooth_rear_end\"");
     t.require("tool", "the name of a [[tool]]");
@@ -348,9 +365,103 @@ std::vector<Operation> read_operations(const toml::array* tables, const Job& job
 }
 
 
+/// The TOML value of an override, or a problem.
+std::optional<toml::node_view<toml::node>> parsed_value(toml::table& holder, const KeyOverride& o) {
+  try {
+    holder = toml::parse("v = " + o.value);
+  } catch (const toml::parse_error&) {
+    return std::nullopt;
+  }
+  return holder["v"];
+}
+
+/// Sets the overridden keys in the parsed job; returns, for each key as the readers name it ("design.lambda",
+/// "operation[1].scallop_mm"), where its value came from. Throws core::InvalidInput for keys the job file
+/// does not allow or cannot take, naming the option they came from.
+std::map<std::string, std::string> apply_overrides(toml::table& root, const std::vector<KeyOverride>& overrides) {
+  std::map<std::string, std::string> origin;
+  std::vector<Diagnostic> problems;
+  for (const KeyOverride& o : overrides) {
+    const std::string said = o.origin + " " + o.key + "=" + o.value;
+    const auto fail = [&](std::string message) { problems.push_back({o.origin, o.key, 0, 0, o.value, std::move(message)}); };
+    std::vector<std::string> path;
+    for (std::size_t begin = 0;;) {
+      const std::size_t dot = o.key.find('.', begin);
+      path.push_back(o.key.substr(begin, dot == std::string::npos ? std::string::npos : dot - begin));
+      if (dot == std::string::npos) break;
+      begin = dot + 1;
+    }
+    toml::table* table = nullptr;
+    std::string reader_key;
+    const std::vector<std::string>* allowed = nullptr;
+    static const std::vector<std::string> parts_names = parts_key_names();
+    if ((path[0] == "design" || path[0] == "parts") && path.size() == 2) {
+      if (!root.contains(path[0])) root.insert(path[0], toml::table{});
+      table = root[path[0]].as_table();
+      allowed = path[0] == "design" ? &kDesignKeys : &parts_names;
+      reader_key = path[0] + "." + path[1];
+    } else if ((path[0] == "tool" || path[0] == "operation") && path.size() == 3) {
+      allowed = path[0] == "tool" ? &kToolKeys : &kOperationKeys;
+      std::string names;
+      if (toml::array* tables = root[path[0]].as_array()) {
+        for (std::size_t i = 0; i < tables->size(); ++i) {
+          toml::table* t = (*tables)[i].as_table();
+          const std::optional<std::string> name = t ? (*t)["name"].value<std::string>() : std::nullopt;
+          if (!name) continue;
+          names += (names.empty() ? "\"" : ", \"") + *name + "\"";
+          if (*name == path[1]) {
+            table = t;
+            reader_key = fmt::format("{}[{}].{}", path[0], i, path[2]);
+          }
+        }
+      }
+      if (!table) {
+        fail(fmt::format("the job has no [[{}]] named \"{}\"; its {}s: {}", path[0], path[1], path[0],
+                         names.empty() ? "none" : names));
+        continue;
+      }
+    } else {
+      fail("allowed keys: design.<key>, parts.<key>, tool.<tool name>.<key> or operation.<operation name>.<key>");
+      continue;
+    }
+    const std::string& key = path.back();
+    if (!table) {
+      fail(fmt::format("[{}] must be a table", path[0]));
+      continue;
+    }
+    if (std::find(allowed->begin(), allowed->end(), key) == allowed->end() || key == "name" || key == "holder") {
+      std::string keys;
+      for (const std::string& k : *allowed) {
+        if (k != "name" && k != "holder") keys += (keys.empty() ? "" : ", ") + k;
+      }
+      fail(fmt::format("unknown key; allowed in {}: {}", path[0], keys));
+      continue;
+    }
+    toml::table holder;
+    const auto value = parsed_value(holder, o);
+    if (!value || !value->node()) {
+      fail("not a TOML value: write a number (0.65, 40), true/false, or a quoted string (\"fixed\")");
+      continue;
+    }
+    table->insert_or_assign(key, *value->node());
+    origin[reader_key] = said;
+  }
+  if (!problems.empty()) throw core::InvalidInput(std::move(problems));
+  return origin;
+}
+
 }  // namespace
 
-Job parse_job(std::string_view text, const std::string& source) {
+KeyOverride parse_override(std::string_view text, const std::string& origin) {
+  const std::size_t eq = text.find('=');
+  if (eq == std::string_view::npos || eq == 0 || eq + 1 == text.size()) {
+    throw core::InvalidInput({{origin, "", 0, 0, std::string(text),
+                               "expected KEY=VALUE, e.g. design.lambda=0.65 or operation.cam_finish.scallop_mm=0.001"}});
+  }
+  return {std::string(text.substr(0, eq)), std::string(text.substr(eq + 1)), origin};
+}
+
+Job parse_job(std::string_view text, const std::string& source, const std::vector<KeyOverride>& overrides) {
   toml::table root;
   try {
     root = toml::parse(text, source);
@@ -362,6 +473,7 @@ Job parse_job(std::string_view text, const std::string& source) {
     d.message = fmt::format("not valid TOML: {}", e.description());
     throw core::InvalidInput({d});
   }
+  const std::map<std::string, std::string> overridden = apply_overrides(root, overrides);
 
   std::vector<Diagnostic> problems;
   for (const auto& [key, node] : root) {
@@ -418,7 +530,12 @@ Job parse_job(std::string_view text, const std::string& source) {
   if (result.design && !parts_reader.any_problem()) {
     job.operations = read_operations(root["operation"].as_array(), job, text, source, problems);
   }
-  if (!problems.empty() || !result.design) throw core::InvalidInput(std::move(problems));
+  if (!problems.empty() || !result.design) {
+    for (Diagnostic& d : problems) {  // a value that came from the command line says so
+      if (const auto it = overridden.find(d.key); it != overridden.end()) d.message += " (set by " + it->second + ")";
+    }
+    throw core::InvalidInput(std::move(problems));
+  }
   return job;
 }
 
@@ -445,8 +562,13 @@ const toolpath::Tool& Job::tool_of(const Operation& op) const {
   throw std::logic_error("operation " + op.name + " names an unknown tool " + op.tool);
 }
 
-Job read_job_file(const std::filesystem::path& path) {
+namespace {
+
+std::string read_job_text(const std::filesystem::path& path) {
   std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) {
+    throw core::InvalidInput({{path.string(), "", 0, 0, "", "no such job file"}});
+  }
   const auto size = std::filesystem::file_size(path, ec);
   if (ec) throw core::IoError(fmt::format("{}: cannot read job file: {}", path.string(), ec.message()));
   if (size > kMaxJobFileBytes) {
@@ -457,7 +579,24 @@ Job read_job_file(const std::filesystem::path& path) {
   if (!in) throw core::IoError(fmt::format("{}: cannot open job file", path.string()));
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (in.bad()) throw core::IoError(fmt::format("{}: error while reading job file", path.string()));
-  return parse_job(text, path.string());
+  return text;
+}
+
+}  // namespace
+
+void check_overrides(const std::filesystem::path& path, const std::vector<KeyOverride>& overrides) {
+  const std::string text = read_job_text(path);
+  toml::table root;
+  try {
+    root = toml::parse(text, path.string());
+  } catch (const toml::parse_error&) {
+    parse_job(text, path.string());  // reports the syntax error as parse_job does
+  }
+  apply_overrides(root, overrides);
+}
+
+Job read_job_file(const std::filesystem::path& path, const std::vector<KeyOverride>& overrides) {
+  return parse_job(read_job_text(path), path.string(), overrides);
 }
 
 }  // namespace helicam::job

@@ -91,9 +91,15 @@ json report_json(const collision::GougeReport& r) {
           {"events", events}};
 }
 
-json summary_json(const OperationSummary& s) {
+/// The files as report.json lists them: name relative to the output folder and size, as staged in `dir`.
+json files_json(const std::vector<fs::path>& names, const fs::path& dir) {
   json files = json::array();
-  for (const auto& f : s.files) files.push_back({{"path", f.filename().string()}});
+  for (const auto& f : names) files.push_back({{"path", f.generic_string()}, {"bytes", fs::file_size(dir / f)}});
+  return files;
+}
+
+json summary_json(const OperationSummary& s, const fs::path& staged) {
+  const json files = files_json(s.files, staged);
   return {{"name", s.name},
           {"part", s.part},
           {"ok", s.ok},
@@ -200,8 +206,7 @@ void simulate(const Operation& op, const toolpath::Tool& tool, const surface::Pa
                        {"root_residual_mm", d.max_outside_band_mm},
                        {"root_residual_capped_by_allowance", d.outside_band_capped},
                        {"uncut_band_cells", d.uncut_band_cells},
-                       {"uncut_band_area_mm2", d.uncut_band_area_mm2},
-                       {"seconds", s.sim_seconds}};
+                       {"uncut_band_area_mm2", d.uncut_band_area_mm2}};
   const fs::path file = staging.file(op.name + ".deviation.json");
   core::write_file_atomically(file, report.dump(1) + "\n");
   s.files.push_back(file.filename());
@@ -244,8 +249,27 @@ post::MachineProgram post_operation(const Job& job, const Operation& op, const t
   return std::move(posted.program);
 }
 
-OperationSummary run_operation(const Job& job, const Operation& op, Checkers& checkers, Staging& staging,
-                               const RunOptions& options, preview::JobPreview& shown) {
+/// Counts and announces the steps of a run.
+class Steps {
+ public:
+  Steps(const core::Execution& execution, int count) : execution_(execution), count_(count) {}
+  void begin(const std::string& name) { execution_.begin_step({++number_, count_, name}); }
+
+ private:
+  const core::Execution& execution_;
+  int count_;
+  int number_ = 0;
+};
+
+/// The steps of one operation: plan, check, and (when posted) post and simulate.
+int operation_steps(const Operation& op, const RunOptions& options) {
+  return 2 + (options.post ? 1 : 0) + (options.post && (options.verify_all || op.verify) ? 1 : 0);
+}
+
+OperationSummary run_operation(const Job& job, Operation op, Checkers& checkers, Staging& staging,
+                               const RunOptions& options, preview::JobPreview& shown, Steps& steps) {
+  op.check.threads = options.execution.threads;
+  op.simulation.threads = options.execution.threads;
   OperationSummary s;
   s.name = op.name;
   s.part = cad::part_name(op.part);
@@ -262,6 +286,7 @@ OperationSummary run_operation(const Job& job, const Operation& op, Checkers& ch
     search.required_clearance_mm = op.check.clearance_mm;
     plan.axis = search;
   }
+  steps.begin("plan " + op.name);
   const toolpath::PlanResult planned = plan_within(job.limits, op.name, checker.part(), tool, plan);
   for (const auto& p : planned.problems) s.findings.push_back(core::format(p));
   s.min_band_fraction = 1.0;
@@ -271,6 +296,7 @@ OperationSummary run_operation(const Job& job, const Operation& op, Checkers& ch
     s.error = s.findings.empty() ? "no toolpath could be planned" : s.findings.front();
     return s;
   }
+  steps.begin("check " + op.name);
   s.passes = planned.stats.passes;
   s.stepover_mm = planned.stats.stepover_mm;
 
@@ -319,8 +345,12 @@ OperationSummary run_operation(const Job& job, const Operation& op, Checkers& ch
     core::write_file_atomically(path_file, toolpath_csv(path, {op.name, s.part, op.tool}));
     s.files.push_back(path_file.filename());
     try {
+      steps.begin("post " + op.name);
       const post::MachineProgram program = post_operation(job, op, path, options.version, s, staging);
-      if (options.verify_all || op.verify) simulate(op, tool, checker.part(), program, s, staging);
+      if (options.verify_all || op.verify) {
+        steps.begin("simulate " + op.name);
+        simulate(op, tool, checker.part(), program, s, staging);
+      }
     } catch (const core::InvalidInput& e) {
       if (exceeds_limits(e)) throw;  // a resource bound stops the whole job, nothing written
       // A pose the machine cannot reach is this operation's failure, named in its report.
@@ -349,25 +379,31 @@ RunResult run_job(const Job& job, const fs::path& out_dir, const RunOptions& opt
     throw core::IoError("PNG pictures need an X display and none answers; run helicam under "
                         "xvfb-run -a -s \"-screen 0 1024x768x24\" helicam ...");
   }
+  int count = 1;  // the report
+  for (const Operation& op : job.operations) count += operation_steps(op, options);
+  if (options.preview) count += options.png ? 2 : 1;
+  Steps steps(options.execution, count);
+
   Staging staging(out_dir);
   preview::JobPreview shown;
   Checkers checkers(job);
   RunResult result;
   json ops = json::array();
   for (const Operation& op : job.operations) {
-    result.operations.push_back(run_operation(job, op, checkers, staging, options, shown));
-    ops.push_back(summary_json(result.operations.back()));
+    result.operations.push_back(run_operation(job, op, checkers, staging, options, shown, steps));
+    ops.push_back(summary_json(result.operations.back(), staging.dir()));
   }
-  result.report = {{"job", job.source},
-                   {"design", to_json(drive::summarize(job.design))},
-                   {"operations", ops},
-                   {"ok", result.ok()}};
+  std::vector<fs::path> job_files;
   if (options.preview) {
+    steps.begin("preview");
     for (const auto& [kind, tess] : checkers.meshes()) {
       shown.parts.push_back({cad::part_name(kind), tess.mesh, tess.triangle_faces});
     }
-    preview::write_job_preview(staging.dir(), "preview", shown);
+    const preview::JobPreviewFiles written = preview::write_job_preview(staging.dir(), "preview", shown);
+    job_files.push_back(fs::relative(written.multiblock, staging.dir()));
+    for (const fs::path& piece : written.pieces) job_files.push_back(fs::relative(piece, staging.dir()));
     if (options.png) {
+      steps.begin("render");
       // One picture per operation, with only the part it cuts (the parts share one frame).
       for (std::size_t i = 0; i < job.operations.size() && i < shown.operations.size(); ++i) {
         const std::string part = cad::part_name(job.operations[i].part);
@@ -376,11 +412,19 @@ RunResult run_job(const Job& job, const fs::path& out_dir, const RunOptions& opt
           if (p.name == part) one.parts.push_back(p);
         }
         one.operations.push_back(shown.operations[i]);
-        preview::render_png(staging.file("preview_" + preview::file_name_part(job.operations[i].name) + ".png"), one,
-                            options.render);
+        const std::string name = "preview_" + preview::file_name_part(job.operations[i].name) + ".png";
+        preview::render_png(staging.file(name), one, options.render);
+        job_files.emplace_back(name);
       }
     }
   }
+  steps.begin("report");
+  result.report = {{"job", job.source},
+                   {"helicam_version", options.version},
+                   {"design", to_json(drive::summarize(job.design))},
+                   {"operations", ops},
+                   {"files", files_json(job_files, staging.dir())},
+                   {"ok", result.ok()}};
   core::write_file_atomically(staging.file("report.json"), result.report.dump(1) + "\n");
   staging.publish();
   return result;

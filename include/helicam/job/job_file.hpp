@@ -73,11 +73,26 @@ std::filesystem::path postprocessors_dir();
 /// The exact faces of a part of the job's drive, in the frame it is machined in.
 surface::PartFaces part_faces(const Job& job, surface::PartKind kind);
 
-/// Parses and validates job text. `source` names it in diagnostics. Throws core::InvalidInput listing every
-/// problem (syntax, unknown keys, wrong types, missing keys, out-of-range values, inconsistent designs).
-Job parse_job(std::string_view text, const std::string& source);
+/// A value that replaces (or adds) one key of a job file: `--set design.lambda=0.65` or a point of a sweep.
+struct KeyOverride {
+  std::string key;     ///< design.<key>, parts.<key>, tool.<tool name>.<key> or operation.<operation name>.<key>
+  std::string value;   ///< as TOML writes it: 0.65, 40, true, "fixed"
+  std::string origin;  ///< the option it came from, for diagnostics ("--set", "--sweep")
+};
+
+/// Splits "KEY=VALUE" at the first '='. Throws core::InvalidInput naming `origin` when either side is empty.
+KeyOverride parse_override(std::string_view text, const std::string& origin);
+
+/// Parses and validates job text, after applying `overrides` in order. `source` names it in diagnostics.
+/// Throws core::InvalidInput listing every problem (syntax, unknown keys, wrong types, missing keys, out-of-range
+/// values, inconsistent designs); an override whose key the job file does not allow is reported alone, naming its origin.
+Job parse_job(std::string_view text, const std::string& source, const std::vector<KeyOverride>& overrides = {});
+
+/// Checks, without validating the job, that the file reads as TOML and takes the overrides (known keys, TOML
+/// values). Throws core::IoError when it cannot be read, core::InvalidInput naming the override's origin.
+void check_overrides(const std::filesystem::path& path, const std::vector<KeyOverride>& overrides);
 
 /// Reads and validates a job file. Throws core::IoError when it cannot be read, core::InvalidInput as parse_job.
-Job read_job_file(const std::filesystem::path& path);
+Job read_job_file(const std::filesystem::path& path, const std::vector<KeyOverride>& overrides = {});
 
 }  // namespace helicam::job

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "helicam/core/execution.hpp"
 #include "helicam/job/job_file.hpp"
 #include "helicam/preview/render_png.hpp"
 
@@ -65,6 +66,7 @@ struct RunOptions {
   bool preview = true;      ///< write DIR/preview.vtm and DIR/preview/ (parts, toolpaths, tools)
   bool png = false;         ///< also render DIR/preview_<operation>.png (needs an X display, e.g. Xvfb)
   preview::RenderOptions render;  ///< picture size and colouring
+  core::Execution execution;      ///< threads (the outputs are the same whatever the count), steps, stop flag
 };
 
 /// Runs the job's operations and writes DIR/<operation>.<ext> (G-code for the operation's machine),
@@ -73,6 +75,8 @@ struct RunOptions {
 /// With previews, DIR/preview.vtm and DIR/preview/*.vtp (and PNGs on request). With simulation, also
 /// DIR/<operation>.deviation.json and DIR/<operation>.deviation.vti; an operation whose simulated gouge exceeds its gouge
 /// tolerance, or whose scallop exceeds its target by more than the simulation's own error, is not ok.
+/// Steps are announced through options.execution; when it asks to stop, run_job throws core::Cancelled at the next
+/// step boundary and publishes nothing.
 RunResult run_job(const Job& job, const std::filesystem::path& out_dir, const RunOptions& options = {});
 
 }  // namespace helicam::job

@@ -23,11 +23,11 @@
 #include "cl_reference.hpp"
 #include "helicam/collision/ball_index.hpp"
 #include "helicam/core/parallel.hpp"
-#include "helicam/core/units.hpp"
 #include "helicam/drive/drive_design.hpp"
 #include "helicam/mesh/stl.hpp"
 #include "helicam/surface/part_faces.hpp"
 #include "helicam/toolpath/drop_cutter.hpp"
+#include "polar_grid.hpp"
 #include "wave_mesh.hpp"
 
 namespace {
@@ -99,25 +99,6 @@ drive::DriveDesign d2() {
   return drive::make_design(s).design.value();
 }
 
-/// Polar raster in path order: rows at radii r_inner + R .. r_outer - R (1 nm inside), each row over the sector shrunk by the
-/// ball's angular reach asin(R / r) at both ends (the ball never leaves the meshed sector), alternate rows reversed.
-std::vector<Eigen::Vector2d> polar_grid(const surface::PartFaces& part, double phi0, double phi1, double R, int rows,
-                                        int columns) {
-  std::vector<Eigen::Vector2d> out;
-  out.reserve(static_cast<std::size_t>(rows) * columns);
-  const double r0 = part.r_inner_mm + R + 1e-6, r1 = part.r_outer_mm - R - 1e-6;
-  for (int i = 0; i < rows; ++i) {
-    const double r = r0 + (r1 - r0) * i / (rows - 1);
-    const double reach = std::asin(R / r) + 1e-9;
-    for (int j = 0; j < columns; ++j) {
-      const int jj = i % 2 == 0 ? j : columns - 1 - j;
-      const double phi = phi0 + reach + (phi1 - phi0 - 2.0 * reach) * jj / (columns - 1);
-      out.emplace_back(r * std::cos(phi), r * std::sin(phi));
-    }
-  }
-  return out;
-}
-
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 struct ErrorStats {
@@ -146,10 +127,8 @@ std::vector<double> reference(const surface::PartFaces& part, const std::vector<
 int run(const Options& o) {
   const surface::PartFaces part = surface::wave_generator_faces(d2());
   const double R = o.radius_mm;
-  // One wave, from the middle of the first working flank: its crest, return flank and root lie inside.
-  const surface::HelicoidFlank& first = part.flanks.at(0).surface;
-  const double phi0 = 0.5 * (first.domain.phi_min_rad + first.domain.phi_max_rad);
-  const double phi1 = phi0 + core::two_pi / 2.0;  // U = 2 waves
+  const Eigen::Vector2d sector = bench::cam_wave_sector(part, 2);  // D2: U = 2 waves
+  const double phi0 = sector[0], phi1 = sector[1];
 
   Clock::time_point t = Clock::now();
   bench::WaveMeshOptions mo;
@@ -168,7 +147,7 @@ int run(const Options& o) {
   const collision::BallIndex index(tess.mesh, o.index);
   const double index_s = seconds_since(t);
 
-  const std::vector<Eigen::Vector2d> pts = polar_grid(part, phi0, phi1, R, o.rows, o.columns);
+  const std::vector<Eigen::Vector2d> pts = bench::polar_grid(part, phi0, phi1, R, o.rows, o.columns);
   const std::size_t n = pts.size();
   const double check_radius = R - o.gouge_tolerance_mm;
   std::vector<double> z(n);
@@ -205,7 +184,7 @@ int run(const Options& o) {
 
   const ErrorStats dense = errors(z, reference(part, pts, R));
 
-  const std::vector<Eigen::Vector2d> peer = polar_grid(part, phi0, phi1, R, o.peer_rows, o.peer_columns);
+  const std::vector<Eigen::Vector2d> peer = bench::polar_grid(part, phi0, phi1, R, o.peer_rows, o.peer_columns);
   const std::vector<double> peer_ref = reference(part, peer, R);
   std::vector<double> peer_z(peer.size());
   for (std::size_t i = 0; i < peer.size(); ++i) peer_z[i] = toolpath::drop_ball(part, peer[i].x(), peer[i].y(), R)->center_mm.z();

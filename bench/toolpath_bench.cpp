@@ -1,10 +1,18 @@
-// Kernels and whole steps of the D2 finishing job: flank evaluation, CL pose planning, gouge/collision
-// checking (poses per second, one thread and all threads). Items/s are reported by Google Benchmark.
+// Kernels and whole steps of the D2 finishing job: flank evaluation, CL poses (5-axis planning and the 3-axis
+// drop), gouge/collision queries (per mesh size), G-code emission, simulation, the whole job, and how planning
+// grows with the scallop target and the tooth count. Items/s are reported by Google Benchmark; every benchmark
+// also reports the process's peak resident memory so far (counter peak_MB; run one benchmark per process, with
+// --benchmark_filter, for a figure of its own).
 
 #include <benchmark/benchmark.h>
+#include <sys/resource.h>
 
+#include <algorithm>
+#include <map>
+#include <memory>
 #include <random>
 
+#include "helicam/collision/ball_index.hpp"
 #include "helicam/collision/check_toolpath.hpp"
 #include "helicam/collision/gouge_checker.hpp"
 #include "helicam/drive/drive_design.hpp"
@@ -14,18 +22,29 @@
 #include "helicam/post/machine.hpp"
 #include "helicam/post/moves.hpp"
 #include "helicam/post/program.hpp"
+#include "helicam/toolpath/drop_cutter.hpp"
 #include "helicam/toolpath/plan.hpp"
 #include "helicam/verify/positions.hpp"
 #include "helicam/verify/simulation.hpp"
+#include "polar_grid.hpp"
+#include "wave_mesh.hpp"
 
 namespace {
 
 using namespace helicam;
 
-drive::DriveDesign d2() {
+/// Peak resident memory of the process so far, as counter peak_MB.
+void report_memory(benchmark::State& state) {
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  state.counters["peak_MB"] = static_cast<double>(ru.ru_maxrss) / 1024.0;
+}
+
+/// D2, or D2 with another tooth count (z_O follows: z_E - U).
+drive::DriveDesign d2(int z_E = 40) {
   drive::DesignSpec s;
   s.U = 2;
-  s.z_E = 40;
+  s.z_E = z_E;
   s.lambda = 0.7;
   s.h_mm = 6.0;
   s.R_f_mm = 30.0;
@@ -72,6 +91,7 @@ void BM_FlankPointNormal(benchmark::State& state) {
     phi += 1e-6;
   }
   state.SetItemsProcessed(state.iterations());
+  report_memory(state);
 }
 BENCHMARK(BM_FlankPointNormal);
 
@@ -85,6 +105,7 @@ void BM_ClosestPoint(benchmark::State& state) {
     benchmark::DoNotOptimize(f.closest_point(q));
   }
   state.SetItemsProcessed(state.iterations());
+  report_memory(state);
 }
 BENCHMARK(BM_ClosestPoint);
 
@@ -101,6 +122,7 @@ void BM_PlanD2(benchmark::State& state) {
   }
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * poses));
   state.SetLabel(state.range(0) == 0 ? "cam R3, poses/s" : "gear R0.5, poses/s");
+  report_memory(state);
 }
 BENCHMARK(BM_PlanD2)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
@@ -113,6 +135,7 @@ void BM_CheckPoses(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(collision::check_toolpath(job.checker, job.path, job.tool, o));
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * job.path.poses.size()));
   state.SetLabel(o.threads == 1 ? "1 thread" : "all threads");
+  report_memory(state);
 }
 BENCHMARK(BM_CheckPoses)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();
 
@@ -128,6 +151,7 @@ void BM_CheckPath(benchmark::State& state) {
   }
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * positions));
   state.SetLabel(o.threads == 1 ? "1 thread, positions/s" : "all threads, positions/s");
+  report_memory(state);
 }
 BENCHMARK(BM_CheckPath)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();
 
@@ -159,6 +183,7 @@ void BM_PostD2Cam(benchmark::State& state) {
   }
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * blocks));
   state.SetLabel(machine.name + ", blocks/s");
+  report_memory(state);
 }
 BENCHMARK(BM_PostD2Cam)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
@@ -180,8 +205,148 @@ void BM_SimulateCamPatch(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * positions.size()));
   state.counters["cells"] = static_cast<double>(cells);
   state.SetLabel(o.threads == 1 ? "1 thread, positions/s" : "all threads, positions/s");
+  report_memory(state);
 }
 BENCHMARK(BM_SimulateCamPatch)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+
+/// One wave of the D2 cam face meshed with about `triangles` triangles (bench/wave_mesh.hpp), its ball index, and
+/// the 3-axis CL poses of a ball of R = 3 dropped on the exact face over a 100 x 2000 polar grid in path order.
+struct CamWave {
+  surface::PartFaces part = surface::wave_generator_faces(d2());
+  double radius_mm = 3.0;
+  mesh::TessellationResult mesh;
+  std::unique_ptr<collision::BallIndex> index;
+  std::vector<Eigen::Vector2d> grid;
+  std::vector<Eigen::Vector3d> centres;
+
+  explicit CamWave(std::size_t triangles) {
+    const Eigen::Vector2d sector = bench::cam_wave_sector(part, 2);
+    bench::WaveMeshOptions o;
+    o.phi_begin_rad = sector[0];
+    o.phi_end_rad = sector[1];
+    o.target_triangles = triangles;
+    mesh = bench::wave_mesh(part, o);
+    index = std::make_unique<collision::BallIndex>(mesh.mesh);
+    grid = bench::polar_grid(part, sector[0], sector[1], radius_mm, 100, 2000);
+    for (const Eigen::Vector2d& p : grid) centres.push_back(toolpath::drop_ball(part, p.x(), p.y(), radius_mm)->center_mm);
+  }
+};
+
+CamWave& cam_wave(std::size_t triangles) {
+  static std::map<std::size_t, std::unique_ptr<CamWave>> cache;
+  auto& w = cache[triangles];
+  if (!w) w = std::make_unique<CamWave>(triangles);
+  return *w;
+}
+
+/// Exact 3-axis ball CL points (toolpath::drop_ball) on the cam wave's grid; items = CL points.
+void BM_DropBall(benchmark::State& state) {
+  const CamWave& w = cam_wave(20000);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const Eigen::Vector2d& p = w.grid[i];
+    benchmark::DoNotOptimize(toolpath::drop_ball(w.part, p.x(), p.y(), w.radius_mm));
+    i = i + 1 == w.grid.size() ? 0 : i + 1;
+  }
+  state.SetItemsProcessed(state.iterations());
+  report_memory(state);
+}
+BENCHMARK(BM_DropBall);
+
+/// The 3-axis gouge check of the dropped ball centres against the mesh of the cam wave (BallIndex, early exit at
+/// R - 1 um), per mesh size (range 0: triangles), in path order (range 1 = 0) or shuffled (1); items = queries.
+void BM_BallQuery(benchmark::State& state) {
+  const CamWave& w = cam_wave(static_cast<std::size_t>(state.range(0)));
+  std::vector<Eigen::Vector3d> centres = w.centres;
+  if (state.range(1) == 1) std::shuffle(centres.begin(), centres.end(), std::mt19937(5));
+  const double d = w.radius_mm - 1e-3;
+  std::size_t i = 0;
+  std::size_t hits = 0;
+  for (auto _ : state) {
+    hits += w.index->ball_meets_mesh(centres[i], d) ? 1 : 0;
+    i = i + 1 == centres.size() ? 0 : i + 1;
+  }
+  if (hits != 0) state.SkipWithError("a dropped ball gouges the mesh");
+  state.SetItemsProcessed(state.iterations());
+  state.counters["triangles"] = static_cast<double>(w.mesh.mesh.triangles.size());
+  state.counters["groups"] = static_cast<double>(w.index->group_count());
+  state.SetLabel(state.range(1) == 0 ? "path order" : "random order");
+  report_memory(state);
+}
+BENCHMARK(BM_BallQuery)
+    ->Args({20000, 0})
+    ->Args({200000, 0})
+    ->Args({2000000, 0})
+    ->Args({200000, 1});
+
+/// The whole D2 finishing job: for the cam (R = 3, fixed axis, whole face) and the gear (R = 0.5, groove bisector,
+/// contact radii 30..31 mm) tessellate, build the checker, plan, check (motion included) and post (linuxcnc-xyzc,
+/// linuxcnc-xyzac-trt). Checking on 1 thread (range 0 = 1) or all (0); planning and posting are single-threaded.
+/// Items = poses planned.
+void BM_D2Job(benchmark::State& state) {
+  const drive::DriveDesign d = d2();
+  const post::Machine xyzc = post::read_machine(std::string(HELICAM_SOURCE_DIR) + "/postprocessors/linuxcnc-xyzc.toml");
+  const post::Machine trt = post::read_machine(std::string(HELICAM_SOURCE_DIR) + "/postprocessors/linuxcnc-xyzac-trt.toml");
+  collision::CheckOptions check;
+  check.threads = static_cast<int>(state.range(0));
+  std::size_t poses = 0;
+  for (auto _ : state) {
+    poses = 0;
+    for (const bool cam : {true, false}) {
+      const surface::PartFaces part = cam ? surface::wave_generator_faces(d) : surface::end_face_gear_faces(d);
+      const toolpath::Tool tool = ball(cam ? 3.0 : 0.5);
+      const collision::GougeChecker checker(part, mesh::tessellate(part));
+      toolpath::PlanOptions o;
+      if (!cam) {
+        o.axis = toolpath::GrooveBisector{};
+        o.r_max_mm = 31.0;
+      }
+      const toolpath::Toolpath path = toolpath::plan_finishing(part, tool, o).path;
+      const collision::GougeReport report = collision::check_toolpath(checker, path, tool, check);
+      if (!report.clean()) state.SkipWithError("the D2 job gouges or collides");
+      const post::Machine& machine = cam ? xyzc : trt;
+      benchmark::DoNotOptimize(post::emit_gcode(post::make_program(post::to_moves(path), machine), machine).text.size());
+      poses += path.poses.size();
+    }
+  }
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * poses));
+  state.SetLabel(check.threads == 1 ? "check on 1 thread, poses/s" : "check on all threads, poses/s");
+  report_memory(state);
+}
+BENCHMARK(BM_D2Job)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+/// Planning the D2 gear's whole face (R = 0.5, fixed axis) for a scallop target (range 0, in nm) and a tooth count
+/// (range 1: z_E); counters passes, poses and path_MB (poses and moves held by the toolpath). items = poses.
+void BM_PlanScaling(benchmark::State& state) {
+  const surface::PartFaces part = surface::end_face_gear_faces(d2(static_cast<int>(state.range(1))));
+  const toolpath::Tool tool = ball(0.5);
+  toolpath::PlanOptions o;
+  o.scallop_mm = static_cast<double>(state.range(0)) * 1e-6;
+  toolpath::PlanStats stats;
+  double path_mb = 0.0;
+  for (auto _ : state) {
+    const toolpath::PlanResult r = toolpath::plan_finishing(part, tool, o);
+    if (!r.ok) state.SkipWithError("planning failed");
+    stats = r.stats;
+    path_mb = static_cast<double>(r.path.poses.capacity() * sizeof(toolpath::Pose) +
+                                  r.path.moves.capacity() * sizeof(toolpath::Move)) / (1024.0 * 1024.0);
+  }
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations()) * stats.poses);
+  state.counters["passes"] = stats.passes;
+  state.counters["poses"] = stats.poses;
+  state.counters["path_MB"] = path_mb;
+  report_memory(state);
+}
+BENCHMARK(BM_PlanScaling)
+    ->Args({8000, 40})
+    ->Args({4000, 40})
+    ->Args({2000, 40})
+    ->Args({1000, 40})
+    ->Args({2000, 80})
+    ->Args({2000, 160})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 }  // namespace
 

@@ -1,7 +1,7 @@
 #pragma once
 // CGAL's AABB tree over triangles as the collision module uses it (private; included only by the module's CGAL
-// translation units, gouge_checker.cpp and ball_index.cpp): the tree types, and a triangle set holding the
-// corners in Eigen form beside the CGAL copies the tree points into.
+// translation units, gouge_checker.cpp and ball_index.cpp): the tree types, and the checker's triangle set holding
+// the corners in Eigen form beside the CGAL copies the tree points into.
 
 #include <array>
 #include <cstddef>
@@ -28,22 +28,22 @@ using Node = CGAL::AABB_node<Traits>;
 inline Eigen::Vector3d lo_of(const CGAL::Bbox_3& b) { return {b.xmin(), b.ymin(), b.zmin()}; }
 inline Eigen::Vector3d hi_of(const CGAL::Bbox_3& b) { return {b.xmax(), b.ymax(), b.zmax()}; }
 
-/// Triangles of one set of meshes with their CGAL copies and tree. Add every triangle, then build once.
+/// Triangles of one set of meshes with their CGAL copies and tree. Add every mesh, then build once.
 struct TriangleSet {
   std::vector<std::array<Eigen::Vector3d, 3>> corners;
   std::vector<Triangle> cgal;
-  std::vector<int> owner;  ///< a caller's tag per triangle (the obstacle index for the obstacle set)
+  std::vector<int> owner;  ///< obstacle index per triangle (obstacle set only)
   Tree tree;
 
-  void add(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c, int owner_index) {
-    corners.push_back({a, b, c});
-    cgal.emplace_back(K::Point_3(a.x(), a.y(), a.z()), K::Point_3(b.x(), b.y(), b.z()), K::Point_3(c.x(), c.y(), c.z()));
-    owner.push_back(owner_index);
-  }
   void add(const mesh::TriMesh& m, int owner_index) {
     for (const auto& t : m.triangles) {
-      add(m.vertices.at(static_cast<std::size_t>(t[0])), m.vertices.at(static_cast<std::size_t>(t[1])),
-          m.vertices.at(static_cast<std::size_t>(t[2])), owner_index);
+      const Eigen::Vector3d& a = m.vertices.at(static_cast<std::size_t>(t[0]));
+      const Eigen::Vector3d& b = m.vertices.at(static_cast<std::size_t>(t[1]));
+      const Eigen::Vector3d& c = m.vertices.at(static_cast<std::size_t>(t[2]));
+      corners.push_back({a, b, c});
+      cgal.emplace_back(K::Point_3(a.x(), a.y(), a.z()), K::Point_3(b.x(), b.y(), b.z()),
+                        K::Point_3(c.x(), c.y(), c.z()));
+      owner.push_back(owner_index);
     }
   }
   void build() {

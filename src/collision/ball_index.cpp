@@ -20,17 +20,18 @@ namespace {
 
 using Vec = Eigen::Vector3d;
 
-/// Early exit: is some triangle of the set closer than sqrt(d2) to p?
+Vec vec_of(const detail::K::Point_3& p) { return {p.x(), p.y(), p.z()}; }
+
+/// Early exit: is some triangle of the tree closer than sqrt(d2) to p?
 struct PointAny {
-  const detail::TriangleSet* set;
   Vec p;
   double d2;
   bool found = false;
 
   bool go_further() const { return !found; }
   void intersection(const Vec&, const detail::Primitive& prim) {
-    const auto& t = set->corners[set->index(prim)];
-    if ((detail::closest_on_triangle(p, t[0], t[1], t[2]) - p).squaredNorm() < d2) found = true;
+    const detail::Triangle& t = prim.datum();
+    if ((detail::closest_on_triangle(p, vec_of(t[0]), vec_of(t[1]), vec_of(t[2])) - p).squaredNorm() < d2) found = true;
   }
   bool do_intersect(const Vec&, const detail::Node& node) const {
     return detail::squared_distance_to_box(p, detail::lo_of(node.bbox()), detail::hi_of(node.bbox())) < d2;
@@ -63,8 +64,11 @@ Eigen::Matrix3d frame_for(const Vec& m) {
 struct Group {
   Eigen::Matrix3d to_local = Eigen::Matrix3d::Identity();
   Vec lo = Vec::Constant(1e300), hi = Vec::Constant(-1e300);  ///< world bounds of the group's triangles
-  detail::TriangleSet set;
+  std::vector<detail::Triangle> triangles;                     ///< in the local frame
+  detail::Tree tree;
 };
+
+detail::K::Point_3 point_of(const Vec& v) { return {v.x(), v.y(), v.z()}; }
 
 }  // namespace
 
@@ -115,9 +119,13 @@ BallIndex::BallIndex(const mesh::TriMesh& mesh, const BallIndexOptions& options)
       g.lo = g.lo.cwiseMin(mesh.vertices[v]);
       g.hi = g.hi.cwiseMax(mesh.vertices[v]);
     }
-    g.set.add(g.to_local * mesh.vertices[tri[0]], g.to_local * mesh.vertices[tri[1]], g.to_local * mesh.vertices[tri[2]], 0);
+    g.triangles.emplace_back(point_of(g.to_local * mesh.vertices[tri[0]]), point_of(g.to_local * mesh.vertices[tri[1]]),
+                             point_of(g.to_local * mesh.vertices[tri[2]]));
   }
-  for (Group& g : impl_->groups) g.set.build();
+  for (Group& g : impl_->groups) {
+    g.tree.insert(g.triangles.cbegin(), g.triangles.cend());
+    g.tree.build();
+  }
 }
 
 BallIndex::~BallIndex() = default;
@@ -129,8 +137,8 @@ bool BallIndex::ball_meets_mesh(const Vec& centre, double radius) const {
   const double d2 = radius * radius;
   for (const Group& g : impl_->groups) {
     if (!(detail::squared_distance_to_box(centre, g.lo, g.hi) < d2)) continue;
-    PointAny traits{&g.set, g.to_local * centre, d2};
-    g.set.tree.traversal(traits.p, traits);
+    PointAny traits{g.to_local * centre, d2};
+    g.tree.traversal(traits.p, traits);
     if (traits.found) return true;
   }
   return false;

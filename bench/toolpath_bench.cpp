@@ -40,11 +40,13 @@ void report_memory(benchmark::State& state) {
   state.counters["peak_MB"] = static_cast<double>(ru.ru_maxrss) / 1024.0;
 }
 
-/// D2, or D2 with another tooth count (z_O follows: z_E - U).
+/// D2, or D2 with another tooth count (z_O follows: z_E - U) and no friction (at z_E = 160 D2's return flank is
+/// too steep for the default friction coefficient: the drive would jam, but its geometry is what is planned).
 drive::DriveDesign d2(int z_E = 40) {
   drive::DesignSpec s;
   s.U = 2;
   s.z_E = z_E;
+  if (z_E != 40) s.friction_coefficient = 0.0;
   s.lambda = 0.7;
   s.h_mm = 6.0;
   s.R_f_mm = 30.0;
@@ -329,8 +331,8 @@ void BM_PlanScaling(benchmark::State& state) {
     const toolpath::PlanResult r = toolpath::plan_finishing(part, tool, o);
     if (!r.ok) state.SkipWithError("planning failed");
     stats = r.stats;
-    path_mb = static_cast<double>(r.path.poses.capacity() * sizeof(toolpath::Pose) +
-                                  r.path.moves.capacity() * sizeof(toolpath::Move)) / (1024.0 * 1024.0);
+    path_mb = static_cast<double>(r.path.poses.size() * sizeof(toolpath::Pose) +
+                                  r.path.moves.size() * sizeof(toolpath::Move)) / (1024.0 * 1024.0);
   }
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations()) * stats.poses);
   state.counters["passes"] = stats.passes;
@@ -339,12 +341,7 @@ void BM_PlanScaling(benchmark::State& state) {
   report_memory(state);
 }
 BENCHMARK(BM_PlanScaling)
-    ->Args({8000, 40})
-    ->Args({4000, 40})
-    ->Args({2000, 40})
-    ->Args({1000, 40})
-    ->Args({2000, 80})
-    ->Args({2000, 160})
+    ->ArgsProduct({{8000, 4000, 2000, 1000}, {40, 80, 160}})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 

@@ -27,7 +27,8 @@ constexpr int kExitFailed = 4;
 const std::vector<std::string> kPlotFields = {
     "U", "z_E", "z_O", "lambda", "h_mm", "R_f_mm", "R_a_mm", "ratio_carrier_fixed", "mean_teeth_on_working_flank",
     "max_tooth_length_variation_mm", "jam_margin_deg", "slot_wall_R_f_mm", "velocity_jump_mm_per_rad", "ok", "passes",
-    "poses", "blocks", "cut_length_mm", "machining_time_min", "min_band_fraction", "max_root_residual_mm",
+    "poses", "blocks", "scallop_target_mm", "stepover_mm", "cut_length_mm", "machining_time_min", "min_band_fraction",
+    "max_root_residual_mm",
     "worst_gouge_mm", "min_body_clearance_mm", "gcode_bytes", "simulated_max_gouge_mm", "simulated_max_scallop_mm",
     "simulated_root_residual_mm"};
 

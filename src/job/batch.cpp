@@ -59,7 +59,8 @@ json results_of(const json& report) {
   for (const json& op : report.at("operations")) {
     const std::string p = op.at("name").get<std::string>() + ".";
     r[p + "ok"] = op.at("ok").get<bool>() ? 1 : 0;
-    for (const char* key : {"passes", "poses", "blocks", "cut_length_mm", "machining_time_min", "min_band_fraction",
+    for (const char* key : {"passes", "poses", "blocks", "scallop_target_mm", "stepover_mm", "cut_length_mm",
+                            "machining_time_min", "min_band_fraction",
                             "max_root_residual_mm", "worst_gouge_mm", "min_body_clearance_mm", "gcode_bytes"}) {
       if (op.contains(key) && op.at(key).is_number()) r[p + key] = op.at(key);
     }

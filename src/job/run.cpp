@@ -108,6 +108,7 @@ json summary_json(const OperationSummary& s, const fs::path& staged) {
           {"passes", s.passes},
           {"poses", s.poses},
           {"screw_moves", s.screw_moves},
+          {"scallop_target_mm", s.scallop_target_mm},
           {"stepover_mm", s.stepover_mm},
           {"cut_length_mm", s.cut_length_mm},
           {"rapid_length_mm", s.rapid_length_mm},
@@ -298,6 +299,7 @@ OperationSummary run_operation(const Job& job, Operation op, Checkers& checkers,
   }
   steps.begin("check " + op.name);
   s.passes = planned.stats.passes;
+  s.scallop_target_mm = op.plan.scallop_mm;
   s.stepover_mm = planned.stats.stepover_mm;
 
   const collision::ResponseResult checked = collision::respond(checker, planned.path, tool, op.check, op.response);

@@ -25,6 +25,7 @@ struct OperationSummary {
   int passes = 0;
   int poses = 0;
   int screw_moves = 0;
+  double scallop_target_mm = 0.0;      ///< the scallop height the stepover is planned for [mm]
   double stepover_mm = 0.0;
   double cut_length_mm = 0.0;          ///< ball-centre length of feed moves [mm]
   double rapid_length_mm = 0.0;        ///< length of rapid moves [mm]

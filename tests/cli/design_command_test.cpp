@@ -95,7 +95,7 @@ TEST(DesignCommand, ReportsEveryProblemInOneRun) {
 
 TEST(DesignCommand, MissingFileAndUsageErrors) {
   const auto missing = design("no/such/job.toml");
-  EXPECT_EQ(missing.exit_code, 3);
+  EXPECT_EQ(missing.exit_code, 2);  // a job file that does not exist is bad input
   EXPECT_NE(missing.err.find("no/such/job.toml"), std::string::npos) << missing.err;
   EXPECT_EQ(design("").exit_code, 2);
   EXPECT_EQ(design("samples/d2.toml --no-such-flag").exit_code, 2);

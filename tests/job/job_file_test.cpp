@@ -104,8 +104,13 @@ TEST(JobFile, MissingKeysPointAtTheTable) {
   }
 }
 
-TEST(JobFile, MissingFileIsAnIoError) {
-  EXPECT_THROW((void)read_job_file("/nonexistent/job.toml"), core::IoError);
+TEST(JobFile, MissingFileIsInvalidInputNamingIt) {
+  try {
+    (void)read_job_file("/nonexistent/job.toml");
+    FAIL() << "no exception";
+  } catch (const core::InvalidInput& e) {
+    EXPECT_EQ(core::format(e.diagnostics().at(0)), "/nonexistent/job.toml: no such job file");
+  }
 }
 
 TEST(JobFile, NonUtf8IsRejectedNotCrashed) {

@@ -23,10 +23,10 @@
 #include "cl_reference.hpp"
 #include "helicam/collision/ball_index.hpp"
 #include "helicam/core/parallel.hpp"
-#include "helicam/drive/drive_design.hpp"
 #include "helicam/mesh/stl.hpp"
 #include "helicam/surface/part_faces.hpp"
 #include "helicam/toolpath/drop_cutter.hpp"
+#include "d2_design.hpp"
 #include "polar_grid.hpp"
 #include "wave_mesh.hpp"
 
@@ -88,16 +88,7 @@ Options parse(int argc, char** argv) {
   return o;
 }
 
-drive::DriveDesign d2() {
-  drive::DesignSpec s;
-  s.U = 2;
-  s.z_E = 40;
-  s.lambda = 0.7;
-  s.h_mm = 6.0;
-  s.R_f_mm = 30.0;
-  s.R_a_mm = 45.0;
-  return drive::make_design(s).design.value();
-}
+using bench::d2;
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 

@@ -15,7 +15,6 @@
 #include "helicam/collision/ball_index.hpp"
 #include "helicam/collision/check_toolpath.hpp"
 #include "helicam/collision/gouge_checker.hpp"
-#include "helicam/drive/drive_design.hpp"
 #include "helicam/mesh/tessellate.hpp"
 #include "helicam/surface/part_faces.hpp"
 #include "helicam/post/gcode.hpp"
@@ -26,6 +25,7 @@
 #include "helicam/toolpath/plan.hpp"
 #include "helicam/verify/positions.hpp"
 #include "helicam/verify/simulation.hpp"
+#include "d2_design.hpp"
 #include "polar_grid.hpp"
 #include "wave_mesh.hpp"
 
@@ -40,19 +40,7 @@ void report_memory(benchmark::State& state) {
   state.counters["peak_MB"] = static_cast<double>(ru.ru_maxrss) / 1024.0;
 }
 
-/// D2, or D2 with another tooth count (z_O follows: z_E - U) and no friction (at z_E = 160 D2's return flank is
-/// too steep for the default friction coefficient: the drive would jam, but its geometry is what is planned).
-drive::DriveDesign d2(int z_E = 40) {
-  drive::DesignSpec s;
-  s.U = 2;
-  s.z_E = z_E;
-  if (z_E != 40) s.friction_coefficient = 0.0;
-  s.lambda = 0.7;
-  s.h_mm = 6.0;
-  s.R_f_mm = 30.0;
-  s.R_a_mm = 45.0;
-  return drive::make_design(s).design.value();
-}
+using bench::d2;
 
 toolpath::Tool ball(double radius_mm) {
   toolpath::Tool t;

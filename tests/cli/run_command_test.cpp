@@ -137,7 +137,9 @@ TEST(RunCommand, AnUnknownMachineIsRejected) {
 }
 
 TEST(RunCommand, AJobWithoutOperationsIsRejected) {
-  const auto r = run_command(kExe + " run samples/d1.toml --out " + fresh_dir("none").string(), kSource);
+  const fs::path job = fs::temp_directory_path() / "helicam-run-design-only.toml";
+  std::ofstream(job) << "[design]\nU = 2\nz_E = 40\nlambda = 0.5\nh_mm = 6.0\nR_f_mm = 30.0\nR_a_mm = 45.0\n";
+  const auto r = run_command(kExe + " run " + job.string() + " --out " + fresh_dir("none").string(), kSource);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("has no [[operation]]"), std::string::npos) << r.err;
 }

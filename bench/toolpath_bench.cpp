@@ -264,11 +264,7 @@ void BM_BallQuery(benchmark::State& state) {
   state.SetLabel(state.range(1) == 0 ? "path order" : "random order");
   report_memory(state);
 }
-BENCHMARK(BM_BallQuery)
-    ->Args({20000, 0})
-    ->Args({200000, 0})
-    ->Args({2000000, 0})
-    ->Args({200000, 1});
+BENCHMARK(BM_BallQuery)->ArgsProduct({{20000, 200000, 2000000}, {0, 1}});
 
 /// The whole D2 finishing job: for the cam (R = 3, fixed axis, whole face) and the gear (R = 0.5, groove bisector,
 /// contact radii 30..31 mm) tessellate, build the checker, plan, check (motion included) and post (linuxcnc-xyzc,

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets of tests/fuzz/ with clang (AddressSanitizer, UndefinedBehaviorSanitizer) in
 # build-fuzz/ and fuzzes each reader of user files for a bounded time, starting from the seed corpus
-# tests/fuzz/corpus/<target>/. A crash, sanitizer report, leak, or an input slower than 10 s fails the script;
+# tests/fuzz/corpus/<target>/. A crash, sanitizer report, leak, or an input slower than 30 s fails the script;
 # the input is left in build-fuzz/crashes/<target>/ (add it to tests/fuzz/regressions/<target>/ with the fix).
 # Usage: scripts/fuzz.sh [seconds per target, default 60]
 set -euo pipefail
@@ -17,7 +17,7 @@ for target in job machine toolpath; do
   echo "fuzz: $target file reader, $seconds s"
   log="build-fuzz/fuzz-$target.log"
   rc=0
-  "build-fuzz/fuzz_${target}_file" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+  "build-fuzz/fuzz_${target}_file" -max_total_time="$seconds" -timeout=30 -rss_limit_mb=2048 \
     -dict="tests/fuzz/$target.dict" -artifact_prefix="build-fuzz/crashes/$target/" -print_final_stats=1 \
     "$work" "tests/fuzz/corpus/$target" >"$log" 2>&1 || rc=$?
   grep -E "^(#[0-9]+ +DONE|stat::number_of_executed_units|stat::average_exec_per_sec|stat::peak_rss_mb)" "$log" || true

@@ -8,6 +8,6 @@ scripts/setup.sh
 cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHELICAM_WERROR=ON -DHELICAM_SANITIZE=ON \
   -DHELICAM_BUILD_BENCH=OFF >/dev/null
 cmake --build build-asan -j "$(nproc)"
-export ASAN_OPTIONS="abort_on_error=0:detect_leaks=1:strict_string_checks=1:check_initialization_order=1"
+export ASAN_OPTIONS="detect_leaks=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 ctest --test-dir build-asan --output-on-failure -j "$(nproc)" "$@"

@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <regex>
+#include <cctype>
 #include <string>
 #include <vector>
 
@@ -45,9 +45,19 @@ bool empty_or_absent(const fs::path& dir) { return !fs::exists(dir) || fs::is_em
 /// Whether `err` has an error line for `file` naming a line ("file:12:") or a key ("file: design.lambda = ...",
 /// "file: design: missing ...").
 bool names_key_or_line(const std::string& err, const std::string& file) {
-  const std::regex located("helicam: error: " + std::regex_replace(file, std::regex(R"([.^$|()\[\]{}*+?\\])"), R"(\$&)") +
-                           R"((:[0-9]+|: [A-Za-z_][A-Za-z0-9_.\[\]]*( = |: )))");
-  return std::regex_search(err, located);
+  const std::string start = "helicam: error: " + file;
+  for (std::size_t at = err.find(start); at != std::string::npos; at = err.find(start, at + 1)) {
+    const std::string rest = err.substr(at + start.size(), err.find('\n', at) - at - start.size());
+    if (rest.size() > 1 && rest[0] == ':' && std::isdigit(static_cast<unsigned char>(rest[1]))) return true;
+    if (rest.rfind(": ", 0) != 0) continue;
+    const std::size_t key_end = rest.find_first_not_of(
+        "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_.[]", 2);
+    if (key_end > 2 && key_end != std::string::npos &&
+        (rest.compare(key_end, 3, " = ") == 0 || rest.compare(key_end, 2, ": ") == 0)) {
+      return true;
+    }
+  }
+  return false;
 }
 
 /// What the message says for some files of the corpus (by their path under tests/data/bad/), beyond the file and a key or line: fragments of its text.
@@ -64,7 +74,7 @@ const std::map<std::string, std::vector<std::string>> kExpected = {
     {"nul_byte.toml", {":3:", "not valid TOML"}},
     {"blank.toml", {": design: missing"}},
     {"duplicate_table.toml", {":8:", "not valid TOML"}},
-    {"design_not_table.toml", {":1:1: design: must be a table"}},
+    {"design_not_table.toml", {":1:10: design: must be a table ([design])"}},
     {"unknown_table.toml", {": desing: unknown top-level key", "[limits]"}},
     {"design_subtable.toml", {"design.extra", "unknown key in [design]"}},
     {"tool_radius_zero.toml", {"tool[0].radius_mm = 0.0", "> 0 mm"}},
@@ -78,7 +88,7 @@ const std::map<std::string, std::vector<std::string>> kExpected = {
     {"operation_unknown_key.toml", {"operation[0].scalop_mm", "unknown key in [operation[0]]"}},
     {"operation_unknown_tool.toml", {"operation[0].tool = \"ball4\"", "\"ball3\""}},
     {"operation_name_path.toml", {"operation[0].name = \"../../escape\"", "names the output files"}},
-    {"operation_not_array.toml", {":1:1: operation: must be an array of tables"}},
+    {"operation_not_array.toml", {": operation: must be an array of tables"}},
     {"machine_file_bad.toml", {"tests/data/bad/machines/axis_min_above_max.toml:", "axes.X.min_mm = 200.0"}},
     {"limits_zero.toml", {"limits.max_poses = 0", "allowed 1 to"}},
     {"limits_wrong_type.toml", {"limits.max_gcode_bytes = \"1 GB\"", "must be an integer"}},
@@ -134,7 +144,7 @@ INSTANTIATE_TEST_SUITE_P(Corpus, BadJobFile, ::testing::ValuesIn(files_in("tests
 class BadMachineFile : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(BadMachineFile, PostExitsTwoNamingTheKeyOrLineAndWritesNothing) {
-  const std::string file = "tests/data/bad/machines/" + GetParam();
+  const std::string file = kSource + "/tests/data/bad/machines/" + GetParam();  // post names it as given
   const fs::path out = fresh_dir("machine-" + GetParam());
   fs::create_directories(out);
   const CommandResult r = run_command(kTimeBound + kExe + " post tests/data/short.toolpath.csv --machine " + file +

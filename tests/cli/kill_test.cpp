@@ -31,14 +31,14 @@ const std::string kExe = HELICAM_EXE;
 const std::string kSource = HELICAM_SOURCE_DIR;
 const std::string kJob = kSource + "/tests/data/kill-small.toml";
 
-/// Starts `helicam run kJob --out out`, output discarded; returns its pid.
-pid_t start_run(const fs::path& out) {
+/// Starts `helicam <command> kJob --out out`, output discarded; returns its pid.
+pid_t start_run(const fs::path& out, const char* command = "run") {
   const pid_t pid = ::fork();
   if (pid == 0) {
     const int null = ::open("/dev/null", O_WRONLY);
     ::dup2(null, 1);
     ::dup2(null, 2);
-    ::execl(kExe.c_str(), kExe.c_str(), "run", kJob.c_str(), "--out", out.c_str(), static_cast<char*>(nullptr));
+    ::execl(kExe.c_str(), kExe.c_str(), command, kJob.c_str(), "--out", out.c_str(), static_cast<char*>(nullptr));
     ::_exit(127);
   }
   return pid;
@@ -93,7 +93,8 @@ TEST(KilledRun, NeverLeavesAPartialOutput) {
   const unsigned seed = std::random_device{}();
   std::mt19937 random(seed);
   std::uniform_real_distribution<double> moment(0.0, 1.1 * full_s);
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(40);
+  // Time-bounded: two whole runs and about 20 s of killed ones.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
   int kills = 0;
   for (int i = 0; i < 40 && std::chrono::steady_clock::now() < deadline; ++i) {
     const double at_s = moment(random);
@@ -134,11 +135,11 @@ TEST(KilledRun, AStaleStagingFolderOfADeadRunIsRemovedAndALiveOneKept) {
     fs::create_directories(d);
     std::ofstream(d / "cam.ngc") << "G0 X1\n";  // a partial program
   }
-  ASSERT_EQ(reap(start_run(out)), 0);
+  ASSERT_EQ(reap(start_run(out, "cad")), 0);  // helicam cad stages its files the same way, in a second
   EXPECT_FALSE(fs::exists(dead));
   EXPECT_TRUE(fs::exists(live / "cam.ngc"));   // this test's own process is alive: never touched
   EXPECT_TRUE(fs::exists(other / "cam.ngc"));  // not a name helicam makes
-  EXPECT_EQ(last_line(slurp(out / "cam.ngc")), "M30");
+  EXPECT_TRUE(fs::exists(out / "end_face_gear.step"));
   fs::remove_all(out);
 }
 

@@ -43,6 +43,26 @@ TEST(DropCutter, D2GearSteepFlanksAndNarrowRoots) {
   expect_touching(test::gear(helicam::test::d2()), 0.5, 400);
 }
 
+TEST(DropCutter, ToothFrontEndWithinItsAngularExtent) {
+  const auto part = surface::tooth_end_faces(helicam::test::d2(), surface::ToothEnd::Front);
+  ASSERT_FALSE(part.full_turn);
+  const double R = 0.3;
+  int dropped = 0;
+  for (int i = 0; i <= 40; ++i) {
+    const double phi = part.phi_begin_rad + (part.phi_end_rad - part.phi_begin_rad) * i / 40.0;
+    const auto c = drop_ball(part, 37.0 * std::cos(phi), 37.0 * std::sin(phi), R);
+    const double reach = std::asin(R / 37.0);
+    if (phi - reach < part.phi_begin_rad || phi + reach > part.phi_end_rad) {
+      EXPECT_FALSE(c.has_value()) << i;  // the ball would reach the side planes
+      continue;
+    }
+    ASSERT_TRUE(c.has_value()) << i;
+    EXPECT_NEAR(test::exact_distance(part, c->center_mm), R, 1e-9) << i;
+    ++dropped;
+  }
+  EXPECT_GT(dropped, 30);
+}
+
 TEST(DropCutter, BallOverACrestRestsOnTheCrestLine) {
   const auto part = test::cam(helicam::test::d2());
   for (const surface::EdgeLine& e : part.edges) {

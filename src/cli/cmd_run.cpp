@@ -87,6 +87,7 @@ int run_job_command(const RunOptions& cli, job::RunOptions options) {
     options.execution.threads = cli.threads;
     options.execution.stop = &stop_requested;
     options.execution.on_step = [&](const core::StepInfo& step) { progress.step(step); };
+    options.execution.work = progress.work();
     result = job::run_job(job, out_dir, options);
   }
   const std::string out = summary_table(job, out_dir, result);

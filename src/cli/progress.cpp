@@ -1,5 +1,6 @@
 #include "progress.hpp"
 
+#include <algorithm>
 #include <cstdio>
 
 #include <unistd.h>
@@ -53,16 +54,22 @@ void ProgressDisplay::line(const std::string& text) {
 
 void ProgressDisplay::draw_locked(bool force_line) {
   if (step_.count <= 0) return;
+  // Within the step: the share of its work done, when it counts its work.
+  const std::uint64_t total = work_.total.load(std::memory_order_relaxed);
+  const double within = total > 0 ? std::min(1.0, static_cast<double>(work_.done.load(std::memory_order_relaxed)) /
+                                                      static_cast<double>(total))
+                                   : 0.0;
+  const std::string percent = total > 0 ? fmt::format(" {:.0f} %", 100.0 * within) : "";
   if (terminal_) {
-    constexpr int kWidth = 24;
-    const int filled = kWidth * (step_.number - 1) / step_.count;
-    const std::string bar = std::string(static_cast<std::size_t>(filled), '#') + std::string(static_cast<std::size_t>(kWidth - filled), '.');
-    std::fputs(fmt::format("\r\033[K[{}] {}/{} {} {:.0f} s", bar, step_.number, step_.count, step_.name,
+    constexpr int kWidth = 30;
+    const auto filled = static_cast<std::size_t>(kWidth * (step_.number - 1 + within) / step_.count);
+    const std::string bar = std::string(filled, '#') + std::string(kWidth - filled, '.');
+    std::fputs(fmt::format("\r\033[K[{}] {}/{} {}{} {:.0f} s", bar, step_.number, step_.count, step_.name, percent,
                            seconds_since(step_started_)).c_str(),
                stderr);
   } else if (force_line || std::chrono::steady_clock::now() - last_line_ >= kPlainEvery) {
     std::fputs(fmt::format("helicam: [{}/{}] {}{}\n", step_.number, step_.count, step_.name,
-                           force_line ? "" : fmt::format(" ({:.0f} s)", seconds_since(step_started_))).c_str(),
+                           force_line ? "" : fmt::format(":{} {:.0f} s", percent, seconds_since(step_started_))).c_str(),
                stderr);
     last_line_ = std::chrono::steady_clock::now();
   }

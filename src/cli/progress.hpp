@@ -20,6 +20,8 @@ class ProgressDisplay {
   ProgressDisplay(const ProgressDisplay&) = delete;
   ProgressDisplay& operator=(const ProgressDisplay&) = delete;
 
+  /// The counter long steps count their work in: give it to core::Execution::work.
+  core::WorkCounter* work() { return &work_; }
   /// The callback for core::Execution::on_step.
   void step(const core::StepInfo& step);
   /// A line of its own (batch: a job finished), drawn above the bar.
@@ -35,6 +37,7 @@ class ProgressDisplay {
   std::condition_variable wake_;
   bool done_ = false;
   core::StepInfo step_;
+  core::WorkCounter work_;
   std::chrono::steady_clock::time_point started_;
   std::chrono::steady_clock::time_point step_started_;
   std::chrono::steady_clock::time_point last_line_;

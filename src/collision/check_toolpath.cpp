@@ -338,7 +338,13 @@ GougeReport check_toolpath(const GougeChecker& checker, const toolpath::Toolpath
   Clearances clearances;
 
   std::vector<PositionCheck> at_poses(path.poses.size());
-  core::parallel_for(path.poses.size(), options.threads, [&](std::size_t i) { at_poses[i] = ev.evaluate(path.poses[i]); });
+  if (options.work) {
+    options.work->add_total(path.poses.size() + (options.check_motion && path.poses.size() > 1 ? path.poses.size() - 1 : 0));
+  }
+  core::parallel_for(path.poses.size(), options.threads, [&](std::size_t i) {
+    at_poses[i] = ev.evaluate(path.poses[i]);
+    if (options.work) options.work->add_done(1);
+  });
   for (std::size_t i = 0; i < path.poses.size(); ++i) {
     PositionCheck& pc = at_poses[i];
     ++report.poses_checked;
@@ -405,7 +411,10 @@ GougeReport check_toolpath(const GougeChecker& checker, const toolpath::Toolpath
   };
   if (options.check_motion && path.poses.size() > 1) {
     std::vector<MoveCheck> moves(path.poses.size() - 1);
-    core::parallel_for(moves.size(), options.threads, [&](std::size_t i) { check_move(i, moves[i]); }, 16);
+    core::parallel_for(moves.size(), options.threads, [&](std::size_t i) {
+      check_move(i, moves[i]);
+      if (options.work) options.work->add_done(1);
+    }, 16);
     for (MoveCheck& m : moves) {
       report.motion_samples_checked += m.samples;
       clearances.absorb(m.clearances);

@@ -270,7 +270,9 @@ int operation_steps(const Operation& op, const RunOptions& options) {
 OperationSummary run_operation(const Job& job, Operation op, Checkers& checkers, Staging& staging,
                                const RunOptions& options, preview::JobPreview& shown, Steps& steps) {
   op.check.threads = options.execution.threads;
+  op.check.work = options.execution.work;
   op.simulation.threads = options.execution.threads;
+  op.simulation.work = options.execution.work;
   OperationSummary s;
   s.name = op.name;
   s.part = cad::part_name(op.part);

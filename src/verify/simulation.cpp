@@ -178,12 +178,15 @@ void cut(HeightField& f, const toolpath::Tool& tool, const std::vector<ToolPosit
 
   // Threads own bands of tile rows, so no two threads touch the same cell or tile.
   const int bands = std::max(1, std::min(core::resolve_threads(o.threads), tiles_y));
+  if (o.work) o.work->add_total(static_cast<std::uint64_t>(bands) * positions.size());
   core::parallel_for(static_cast<std::size_t>(bands), bands, [&](std::size_t band) {
     const int ty0 = static_cast<int>(band) * tiles_y / bands;
     const int ty1 = static_cast<int>(band + 1) * tiles_y / bands;
     std::vector<Piece> pieces;
     std::vector<const Piece*> active;  // the pieces that can reach below the stock of the current tile
+    std::size_t counted = 0;
     for (const ToolPosition& pos : positions) {
+      if (o.work && ++counted % 4096 == 0) o.work->add_done(4096);
       const Eigen::Vector3d a = pos.axis.normalized();
       const Eigen::Vector3d tip = pos.center_mm - R * a;
       pieces.clear();

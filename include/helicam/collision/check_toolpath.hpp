@@ -23,6 +23,7 @@
 #include "helicam/collision/gouge_checker.hpp"
 #include "helicam/collision/gouge_report.hpp"
 #include "helicam/core/error.hpp"
+#include "helicam/core/execution.hpp"
 #include "helicam/toolpath/tool.hpp"
 #include "helicam/toolpath/toolpath.hpp"
 
@@ -47,6 +48,8 @@ struct CheckOptions {
   bool check_bodies = true;
   /// Threads for the check, 0: all cores. The report is the same whatever the count.
   int threads = 0;
+  /// When set, the poses and moves checked are counted in it (a progress display reads it).
+  core::WorkCounter* work = nullptr;
 };
 
 /// Problems with the options; key = the field name ("gouge_tolerance_mm", ...), no file.

@@ -4,6 +4,7 @@
 /// caller draws progress.
 
 #include <atomic>
+#include <cstdint>
 #include <functional>
 #include <stdexcept>
 #include <string>
@@ -17,6 +18,19 @@ struct StepInfo {
   std::string name;  ///< e.g. "check gear_finish"
 };
 
+/// Work done within the current step, for a progress display: a long step adds to `total` what it will do and
+/// to `done` what it has done, from any thread; another thread reads them. Both are reset at each step.
+struct WorkCounter {
+  std::atomic<std::uint64_t> done{0};
+  std::atomic<std::uint64_t> total{0};
+  void reset() {
+    done.store(0);
+    total.store(0);
+  }
+  void add_total(std::uint64_t n) { total.fetch_add(n, std::memory_order_relaxed); }
+  void add_done(std::uint64_t n) { done.fetch_add(n, std::memory_order_relaxed); }
+};
+
 /// The computation was asked to stop (Ctrl-C) and did so at a step boundary; nothing was published.
 class Cancelled : public std::runtime_error {
  public:
@@ -27,10 +41,12 @@ struct Execution {
   int threads = 0;                          ///< threads for parallel steps; 0: all hardware threads
   std::function<void(const StepInfo&)> on_step;  ///< told at the start of every step (may be empty)
   const std::atomic<bool>* stop = nullptr;  ///< when set and true, the computation stops at the next step
+  WorkCounter* work = nullptr;              ///< when set, long steps count their work in it
 
-  /// Starts a step: throws Cancelled when asked to stop, else tells `on_step`.
+  /// Starts a step: throws Cancelled when asked to stop, else resets the work counter and tells `on_step`.
   void begin_step(const StepInfo& step) const {
     if (stop && stop->load()) throw Cancelled();
+    if (work) work->reset();
     if (on_step) on_step(step);
   }
 };

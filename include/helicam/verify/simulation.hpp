@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 
+#include "helicam/core/execution.hpp"
 #include "helicam/surface/part_faces.hpp"
 #include "helicam/toolpath/tool.hpp"
 
@@ -33,6 +34,7 @@ struct SimulationOptions {
   std::optional<Region> region;       ///< simulate only this part of the face; default: the whole annulus
   double stock_allowance_mm = 0.05;   ///< stock above the design surface before finishing (vertical) [mm], > 0
   int threads = 0;                    ///< threads, 0: all cores; the result is the same whatever the count
+  core::WorkCounter* work = nullptr;  ///< when set, tool positions simulated are counted in it (progress display)
 };
 
 /// The stock: heights at cell centres over the square that holds the annulus; cells outside the annulus

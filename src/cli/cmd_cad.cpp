@@ -5,6 +5,7 @@
 #include <spdlog/spdlog.h>
 
 #include "commands.hpp"
+#include "set_option.hpp"
 #include "helicam/job/cad_export.hpp"
 #include "helicam/job/job_file.hpp"
 
@@ -13,6 +14,7 @@ namespace helicam::cli {
 CLI::App* add_cad_command(CLI::App& app, CadOptions& options) {
   CLI::App* cmd = app.add_subcommand("cad", "Build the parts' B-rep solids and meshes; write DIR/<part>.step and .stl");
   cmd->add_option("job", options.job_file, "Job file (TOML) with [design] and optional [parts]")->required();
+  add_set_option(cmd, options.set);
   cmd->add_option("--out", options.out_dir, "Output directory, created when missing")->required();
   cmd->add_option("--mesh-tolerance", options.export_options.mesh_tolerance_mm,
                   "Chord tolerance of the STL meshes [mm]")
@@ -24,7 +26,7 @@ CLI::App* add_cad_command(CLI::App& app, CadOptions& options) {
 }
 
 int run_cad(const CadOptions& options) {
-  const job::Job job = job::read_job_file(options.job_file);
+  const job::Job job = job::read_job_file(options.job_file, set_overrides(options.set));
   const job::CadExport result = job::export_parts(job, options.out_dir, options.export_options);
   std::string out = fmt::format("parts of {} in {}\n", job.source, options.out_dir);
   out += fmt::format("  {:<18} {:>6} {:>14} {:>10} {:>12} {:>9} {:>10} {:>9}  {}\n", "part", "faces", "volume [mm3]",

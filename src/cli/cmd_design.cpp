@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "commands.hpp"
+#include "set_option.hpp"
 #include "helicam/core/units.hpp"
 #include "helicam/drive/design_summary.hpp"
 #include "helicam/job/job_file.hpp"
@@ -15,6 +16,7 @@ using core::rad_to_deg;
 CLI::App* add_design_command(CLI::App& app, DesignOptions& options) {
   CLI::App* cmd = app.add_subcommand("design", "Validate a job's drive design and report its geometry");
   cmd->add_option("job", options.job_file, "Job file (TOML) with a [design] table")->required();
+  add_set_option(cmd, options.set);
   cmd->add_flag("--json", options.json, "Print the report as one JSON object on stdout");
   return cmd;
 }
@@ -56,7 +58,7 @@ std::string table(const drive::DesignSummary& s, const std::string& source) {
 }  // namespace
 
 int run_design(const DesignOptions& options) {
-  const job::Job job = job::read_job_file(options.job_file);
+  const job::Job job = job::read_job_file(options.job_file, set_overrides(options.set));
   const drive::DesignSummary summary = drive::summarize(job.design);
   const std::string text = options.json ? job::to_json(summary).dump(2) + "\n" : table(summary, job.source);
   std::fwrite(text.data(), 1, text.size(), stdout);

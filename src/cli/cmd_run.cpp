@@ -7,6 +7,7 @@
 #include "commands.hpp"
 #include "interrupt.hpp"
 #include "progress.hpp"
+#include "set_option.hpp"
 #include "helicam/job/job_file.hpp"
 #include "helicam/job/run.hpp"
 
@@ -54,8 +55,7 @@ void add_common(CLI::App* cmd, RunOptions& options) {
   cmd->add_option("--threads", options.threads, "Threads for checking and simulation (0: all cores); outputs are the same")
       ->check(CLI::Range(0, 1024))
       ->capture_default_str();
-  cmd->add_option("--set", options.set, "KEY=VALUE: replace a job-file key, e.g. design.lambda=0.65, "
-                                        "operation.cam_finish.scallop_mm=0.001 (repeatable)");
+  add_set_option(cmd, options.set);
   cmd->add_option("--color-by", options.color_by,
                   "Toolpath array the PNG colours by: feed_kind, pass, move_kind, flank, contact_r_mm, gouge, ...")
       ->capture_default_str();
@@ -72,9 +72,7 @@ job::RunOptions job_options(const RunOptions& o) {
 }
 
 int run_job_command(const RunOptions& cli, job::RunOptions options) {
-  std::vector<job::KeyOverride> overrides;
-  for (const std::string& s : cli.set) overrides.push_back(job::parse_override(s, "--set"));
-  const job::Job job = job::read_job_file(cli.job_file, overrides);
+  const job::Job job = job::read_job_file(cli.job_file, set_overrides(cli.set));
   const std::string& out_dir = cli.out_dir;
   if (job.operations.empty()) {
     throw core::InvalidInput({{job.source, "operation", 0, 0, "",

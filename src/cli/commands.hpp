@@ -14,6 +14,7 @@ namespace helicam::cli {
 struct DesignOptions {
   std::string job_file;  ///< the job (TOML) whose [design] is reported
   bool json = false;     ///< print JSON instead of the table
+  std::vector<std::string> set;  ///< KEY=VALUE overrides of job-file keys (--set)
 };
 
 /// Registers `helicam design` and returns its subcommand.
@@ -25,6 +26,7 @@ struct CadOptions {
   std::string job_file;                 ///< the job whose parts are built
   std::string out_dir;                  ///< where the STEP and STL files go
   job::CadExportOptions export_options; ///< mesh and fit tolerances
+  std::vector<std::string> set;         ///< KEY=VALUE overrides of job-file keys (--set)
 };
 
 /// Registers `helicam cad`.

@@ -139,41 +139,14 @@ vtkSmartPointer<vtkTable> point_table(const PlotSeries& s) {
   return table;
 }
 
-/// This module's connection to $DISPLAY, as render_png.cpp keeps its own: opened on first use and kept for
-/// the life of the process (Xvfb resets whenever its last client leaves, and VTK aborts on a window opened
-/// during the reset). Plots are serialized on its mutex.
-struct PlotDisplay {
-  std::mutex mutex;
-  std::string name;
-  Display* display = nullptr;
-};
-
-PlotDisplay& plot_display() {
-  static PlotDisplay connection;
-  return connection;
-}
-
-/// The connection to $DISPLAY, or nullptr when DISPLAY is unset or its server does not answer. Call with
-/// the mutex held.
-Display* open_display(PlotDisplay& c) {
-  const char* name = std::getenv("DISPLAY");
-  if (name == nullptr || *name == '\0') return nullptr;
-  if (c.display != nullptr && c.name == name) return c.display;
-  Display* display = XOpenDisplay(name);
-  if (display == nullptr) return nullptr;
-  c.display = display;  // a connection to an earlier $DISPLAY is left open: a window may still use it
-  c.name = name;
-  return display;
-}
-
 }  // namespace
 
 void write_plot_png(const std::filesystem::path& file, const std::vector<PlotSeries>& series,
                     const PlotOptions& options) {
   check_plot_input(series, options);
-  PlotDisplay& connection = plot_display();
-  const std::lock_guard<std::mutex> lock(connection.mutex);
-  Display* display = open_display(connection);
+  detail::XConnection& connection = detail::x_connection();
+  const std::lock_guard<std::mutex> lock(connection.mutex);  // also serializes with render_png()
+  Display* display = detail::shared_display(connection);
   if (display == nullptr) {
     const char* name = std::getenv("DISPLAY");
     const std::string why = (name == nullptr || *name == '\0') ? std::string("DISPLAY is not set")

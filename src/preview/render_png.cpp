@@ -163,16 +163,14 @@ vtkSmartPointer<vtkLookupTable> color_table(const std::string& name, const doubl
   return lut;
 }
 
+}  // namespace
+
+namespace detail {
+
 /// One X connection per process, opened on first use and kept open. Xvfb (as xvfb-run starts it) resets
 /// itself whenever its last client disconnects, and a window opened during that reset makes VTK abort; a
 /// connection that stays open for the life of the process means no reset can happen between two pictures.
 /// Every render window draws through it. Renders are serialized (Xlib is used from one thread at a time).
-struct XConnection {
-  std::mutex mutex;
-  std::string name;
-  Display* display = nullptr;
-};
-
 XConnection& x_connection() {
   static XConnection connection;
   return connection;
@@ -191,21 +189,21 @@ Display* shared_display(XConnection& c) {
   return display;
 }
 
-}  // namespace
+}  // namespace detail
 
 bool display_available() {
-  XConnection& c = x_connection();
+  detail::XConnection& c = detail::x_connection();
   const std::lock_guard<std::mutex> lock(c.mutex);
-  return shared_display(c) != nullptr;
+  return detail::shared_display(c) != nullptr;
 }
 
 RenderStats render_png(const std::filesystem::path& png, const JobPreview& job, const RenderOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   check_render_options(options, job);
   detail::check_options(options.sampling);
-  XConnection& connection = x_connection();
+  detail::XConnection& connection = detail::x_connection();
   const std::lock_guard<std::mutex> lock(connection.mutex);
-  Display* display = shared_display(connection);
+  Display* display = detail::shared_display(connection);
   if (display == nullptr) {
     const char* name = std::getenv("DISPLAY");
     const std::string why = (name == nullptr || *name == '\0') ? std::string("DISPLAY is not set")

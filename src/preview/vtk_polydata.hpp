@@ -3,6 +3,7 @@
 // (errors caught through observers instead of VTK's output window, XML writing to a file name).
 
 #include <filesystem>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -17,7 +18,25 @@
 #include "helicam/toolpath/tool.hpp"
 #include "helicam/toolpath/toolpath.hpp"
 
+// Xlib's Display, without Xlib.h (whose macros clash with Eigen and VTK names).
+struct _XDisplay;
+
 namespace helicam::preview::detail {
+
+/// The process's one X connection, shared by render_png.cpp and plot_png.cpp: opened on first use and kept
+/// open (Xvfb resets whenever its last client leaves, and VTK aborts on a window opened during the reset).
+/// Everything that renders holds its mutex: Xlib is used from one thread at a time.
+struct XConnection {
+  std::mutex mutex;
+  std::string name;
+  _XDisplay* display = nullptr;
+};
+
+XConnection& x_connection();
+
+/// The shared connection to $DISPLAY, or nullptr when DISPLAY is unset or its server does not answer.
+/// Call with the connection's mutex held.
+_XDisplay* shared_display(XConnection& c);
 
 /// Collects VTK error and warning messages of the objects it watches, so that none reaches stderr.
 class VtkErrorCatcher : public vtkCommand {

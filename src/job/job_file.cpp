@@ -365,14 +365,21 @@ std::vector<Operation> read_operations(const toml::array* tables, const Job& job
 }
 
 
-/// The TOML value of an override, or a problem.
+/// The TOML value of an override: as TOML reads it, else a bare word as a string (axis=bisector); none when it is
+/// neither.
 std::optional<toml::node_view<toml::node>> parsed_value(toml::table& holder, const KeyOverride& o) {
   try {
     holder = toml::parse("v = " + o.value);
+    return holder["v"];
+  } catch (const toml::parse_error&) {
+  }
+  if (o.value.find_first_of("\"'\\ \t\r\n#=[]{}") != std::string::npos) return std::nullopt;
+  try {
+    holder = toml::parse("v = \"" + o.value + "\"");
+    return holder["v"];
   } catch (const toml::parse_error&) {
     return std::nullopt;
   }
-  return holder["v"];
 }
 
 /// Sets the overridden keys in the parsed job; returns, for each key as the readers name it ("design.lambda",
@@ -440,7 +447,7 @@ std::map<std::string, std::string> apply_overrides(toml::table& root, const std:
     toml::table holder;
     const auto value = parsed_value(holder, o);
     if (!value || !value->node()) {
-      fail("not a TOML value: write a number (0.65, 40), true/false, or a quoted string (\"fixed\")");
+      fail("not a value: write a number (0.65, 40), true/false, a word (fixed) or a quoted string (\"fixed\")");
       continue;
     }
     table->insert_or_assign(key, *value->node());

@@ -119,7 +119,11 @@ TEST(Override, BadKeysNameTheOptionAndTheAllowedKeys) {
   EXPECT_NE(set("lambda=0.6").find("allowed keys: design.<key>"), std::string::npos);
   EXPECT_NE(set("operation.nope.scallop_mm=1").find("no [[operation]] named \"nope\"; its operations: \"cam\""),
             std::string::npos);
-  EXPECT_NE(set("design.lambda=0.6.7").find("not a TOML value"), std::string::npos);
+  EXPECT_NE(set("design.lambda=[0.6").find("not a value"), std::string::npos);
+  // A bare word is a string, which a number key then rejects as the file reader does.
+  EXPECT_NE(set("design.lambda=0.6.7").find("design.lambda"), std::string::npos);
+  EXPECT_EQ(parse_job(kJob, "job.toml", {parse_override("operation.cam.axis=bisector", "--set")}).operations.at(0).axis,
+            AxisChoice::Bisector);
   EXPECT_NE(set("tool.ball3.name=x").find("unknown key"), std::string::npos);
   EXPECT_THROW(parse_override("design.lambda", "--set"), InvalidInput);
   EXPECT_THROW(parse_override("=1", "--set"), InvalidInput);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <csignal>
 #include <map>
 #include <mutex>
 #include <set>
@@ -24,6 +25,8 @@ namespace {
 
 /// The log a job of a batch writes in its folder; a folder holding it was made by a batch.
 constexpr const char* kJobLog = "helicam.log";
+/// The exit status of a job stopped by Ctrl-C.
+constexpr int kInterrupted = 130;
 
 std::string status_of(int exit_code) {
   switch (exit_code) {
@@ -32,6 +35,7 @@ std::string status_of(int exit_code) {
     case 3: return "file error";
     case 4: return "failed";
     case 1: return "internal error";
+    case kInterrupted: return "interrupted";
     default: return exit_code < 0 ? fmt::format("killed by signal {}", -exit_code) : fmt::format("exit {}", exit_code);
   }
 }
@@ -87,18 +91,12 @@ std::string csv_field(const json& v) {
   return quoted + "\"";
 }
 
-/// Prepares out_dir/<id>: created, or emptied when an earlier batch made it.
-fs::path job_folder(const fs::path& out_dir, const BatchEntry& e) {
-  const fs::path dir = out_dir / e.id;
-  if (fs::exists(dir)) {
-    if (!fs::exists(dir / kJobLog) && !fs::exists(dir / "report.json")) {
-      throw core::InvalidInput({{"", "--out", 0, 0, dir.string(),
-                                 "exists and is not a job folder of an earlier helicam batch; choose another --out"}});
-    }
-    fs::remove_all(dir);
+/// Throws unless out_dir/<id> is free or a job folder an earlier batch made.
+void check_job_folder(const fs::path& dir) {
+  if (fs::exists(dir) && !fs::exists(dir / kJobLog) && !fs::exists(dir / "report.json")) {
+    throw core::InvalidInput({{"", "--out", 0, 0, dir.string(),
+                               "exists and is not a job folder of an earlier helicam batch; choose another --out"}});
   }
-  fs::create_directories(dir);
-  return dir;
 }
 
 }  // namespace
@@ -141,8 +139,8 @@ json run_batch(const std::vector<BatchEntry>& entries, const json& description, 
                const BatchOptions& options, const JobRunner& runner) {
   const std::vector<BatchEntry> mine = shard_entries(entries, options.shard);
   { const Staging probe(out_dir); }  // out_dir can be written: checked before any job runs
-  std::vector<fs::path> folders;
-  for (const BatchEntry& e : mine) folders.push_back(job_folder(out_dir, e));
+  for (const BatchEntry& e : mine) check_job_folder(out_dir / e.id);  // all checked before any is touched
+  for (const BatchEntry& e : mine) fs::remove_all(out_dir / e.id);     // an earlier run of this batch
 
   const int threads = core::resolve_threads(options.threads);
   const int jobs = std::max(1, std::min<int>(options.jobs > 0 ? options.jobs : threads, static_cast<int>(mine.size())));
@@ -161,8 +159,10 @@ json run_batch(const std::vector<BatchEntry>& entries, const json& description, 
       if (i >= mine.size()) return;
       const auto t0 = std::chrono::steady_clock::now();
       JobOutcome outcome;
+      const fs::path dir = out_dir / mine[i].id;
       try {
-        outcome = runner(mine[i], folders[i], threads_per_job, stop);
+        fs::create_directories(dir);
+        outcome = runner(mine[i], dir, threads_per_job, stop);
       } catch (const std::exception& e) {
         outcome.exit_code = 1;
         outcome.errors = {e.what()};
@@ -180,7 +180,14 @@ json run_batch(const std::vector<BatchEntry>& entries, const json& description, 
   for (int t = 1; t < jobs; ++t) pool.emplace_back(work);
   work();
   for (auto& t : pool) t.join();
-  if (stop.load()) throw core::Cancelled();
+  if (stop.load()) {
+    // Stopped: the folders of jobs that did not finish go; finished ones stay, but no summary is written.
+    for (std::size_t i = 0; i < mine.size(); ++i) {
+      const int code = rows[i].is_null() ? kInterrupted : rows[i].at("exit_code").get<int>();
+      if (code == kInterrupted || code == -SIGINT) fs::remove_all(out_dir / mine[i].id);  // stopped, or before it could
+    }
+    throw core::Cancelled();
+  }
 
   int failed = 0;
   for (const json& row : rows) failed += row.at("exit_code").get<int>() != 0 ? 1 : 0;

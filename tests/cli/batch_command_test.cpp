@@ -183,32 +183,62 @@ TEST(RunCommand, OutputsAreByteIdenticalWhateverTheThreadCount) {
   EXPECT_EQ(table, b.out);
 }
 
-TEST(RunCommand, CtrlCStopsAtAStepBoundaryAndPublishesNothing) {
-  const fs::path out = fresh_dir("interrupt");
-  const fs::path err = fresh_dir("interrupt.err");
+/// Starts helicam with `args` in the source folder, sends SIGINT once its stderr shows `marker`, and returns its
+/// exit status (-1 when it did not exit normally) and stderr.
+std::pair<int, std::string> interrupt_when(const std::vector<std::string>& args, const std::string& marker,
+                                           const std::string& name) {
+  const fs::path err = fresh_dir(name + ".err");
   const pid_t pid = fork();
-  ASSERT_GE(pid, 0);
   if (pid == 0) {
     if (chdir(kSource.c_str()) != 0) _exit(99);
     const int fd = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     dup2(fd, STDERR_FILENO);
-    execl(kExe.c_str(), "helicam", "run", "tests/data/run-small.toml", "--out", out.c_str(), static_cast<char*>(nullptr));
+    std::vector<char*> argv;
+    std::vector<std::string> all = {"helicam"};
+    all.insert(all.end(), args.begin(), args.end());
+    for (std::string& a : all) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    execv(kExe.c_str(), argv.data());
     _exit(98);
   }
-  // Interrupt once the gear is being checked (the third step); the run is then well under way.
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (slurp(err).find("check gear") == std::string::npos && std::chrono::steady_clock::now() < deadline) {
+  while (slurp(err).find(marker) == std::string::npos && std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  ASSERT_NE(slurp(err).find("check gear"), std::string::npos) << slurp(err);
   kill(pid, SIGINT);
   int status = 0;
-  ASSERT_EQ(waitpid(pid, &status, 0), pid);
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 130) << slurp(err);
-  EXPECT_NE(slurp(err).find("interrupted"), std::string::npos) << slurp(err);
+  waitpid(pid, &status, 0);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(err)};
+}
+
+TEST(RunCommand, CtrlCStopsAtAStepBoundaryAndPublishesNothing) {
+  // Interrupted while the gear is being checked (the fifth step): the run is well under way.
+  const fs::path out = fresh_dir("interrupt");
+  const auto [code, err] = interrupt_when({"run", "tests/data/run-small.toml", "--out", out.string()}, "check gear", "run");
+  ASSERT_NE(err.find("check gear"), std::string::npos) << err;
+  EXPECT_EQ(code, 130) << err;
+  EXPECT_NE(err.find("interrupted"), std::string::npos) << err;
   ASSERT_TRUE(fs::is_directory(out));
   EXPECT_TRUE(fs::is_empty(out)) << fs::directory_iterator(out)->path();
+}
+
+TEST(BatchCommand, CtrlCStopsTheBatchWithoutASummary) {
+  const fs::path out = fresh_dir("interrupt-batch");
+  const auto [code, err] = interrupt_when({"batch", kJob, "--sweep", "design.lambda=0.5:0.75:0.05", "--jobs", "1",
+                                           "--plot", "none", "--out", out.string()},
+                                          "[1/6]", "batch");
+  ASSERT_NE(err.find("[1/6]"), std::string::npos) << err;
+  EXPECT_EQ(code, 130) << err;
+  EXPECT_FALSE(fs::exists(out / "summary.csv"));
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
+  // What is left are the folders of finished jobs, each with its report.
+  int left = 0;
+  for (const auto& e : fs::directory_iterator(out)) {
+    EXPECT_TRUE(fs::exists(e.path() / "report.json")) << e.path();
+    ++left;
+  }
+  EXPECT_GE(left, 1);
+  EXPECT_LT(left, 6);
 }
 
 TEST(RunCommand, ProgressLinesWhenStderrIsNotATerminalAndNoneWhenQuiet) {

@@ -154,6 +154,8 @@ TEST(Batch, StopsWithoutASummaryWhenAskedTo) {
   EXPECT_THROW(run_batch(entries, batch_description({"job.toml"}, kSweeps, entries.size(), {}), out, options, runner),
                helicam::core::Cancelled);
   EXPECT_EQ(ran, 1);
+  EXPECT_TRUE(fs::exists(out / entries[0].id / "report.json"));  // the job that finished stays
+  EXPECT_FALSE(fs::exists(out / entries[1].id));                 // those never started leave nothing
   EXPECT_FALSE(fs::exists(out / "summary.json"));
   EXPECT_FALSE(fs::exists(out / "summary.csv"));
 }

@@ -20,7 +20,7 @@ for target in job machine toolpath; do
   "build-fuzz/fuzz_${target}_file" -max_total_time="$seconds" -timeout=30 -rss_limit_mb=2048 \
     -dict="tests/fuzz/$target.dict" -artifact_prefix="build-fuzz/crashes/$target/" -print_final_stats=1 \
     "$work" "tests/fuzz/corpus/$target" >"$log" 2>&1 || rc=$?
-  grep -E "^(#[0-9]+ +DONE|stat::number_of_executed_units|stat::average_exec_per_sec|stat::peak_rss_mb)" "$log" || true
+  grep -E "^(#[0-9]+[[:space:]]+DONE|stat::number_of_executed_units|stat::average_exec_per_sec|stat::peak_rss_mb)" "$log" || true
   if [[ $rc -ne 0 ]]; then
     tail -n 60 "$log"
     echo "fuzz: $target: failed (exit $rc); the input is in build-fuzz/crashes/$target/"

@@ -16,8 +16,10 @@ core::Diagnostic limit_exceeded(const Limits& limits, const std::string& key, co
   const auto line = limits.lines.find(d.key);
   const bool given = line != limits.lines.end();
   if (given) d.line = line->second;
-  d.message = fmt::format("operation \"{}\": {}{}", operation, message,
-                          given ? "" : " (the default; set it in the job's [limits] table)");
+  const char* note = given                   ? ""
+                     : limits.source.empty() ? " (the default)"
+                                             : " (the default; set it in the job's [limits] table)";
+  d.message = fmt::format("operation \"{}\": {}{}", operation, message, note);
   return d;
 }
 

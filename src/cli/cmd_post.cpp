@@ -22,6 +22,14 @@ CLI::App* add_post_command(CLI::App& app, PostOptions& options) {
   cmd->add_option("--tolerance", options.settings.tip_tolerance_mm,
                   "Tool-tip deviation allowed where the post linearizes [mm]")
       ->capture_default_str();
+  cmd->add_option("--max-blocks", options.settings.limits.max_blocks,
+                  "Stop with an error when the program would have more motion blocks")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--max-gcode-bytes", options.settings.limits.max_gcode_bytes,
+                  "Stop with an error when the G-code would be larger [bytes]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   return cmd;
 }
 

@@ -172,6 +172,22 @@ TEST(PostCommand, RepostingASavedToolpathGivesTheSameProgramAndOtherMachines) {
   ASSERT_EQ(fanuc.exit_code, 0) << fanuc.err;
   EXPECT_TRUE(fs::exists(out / "cam.nc"));
   EXPECT_NE(slurp(out / "cam.nc").find("G43.4"), std::string::npos);
+  // The resource bounds of helicam post: a program past them is bad input, and nothing is written.
+  const auto bounded = run_command(kExe + " post " + (out / "cam.toolpath.csv").string() +
+                                       " --machine linuxcnc-xyzc --max-blocks 10 --out " + (out / "bounded.ngc").string(),
+                                   kSource);
+  EXPECT_EQ(bounded.exit_code, 2) << bounded.err;
+  EXPECT_NE(bounded.err.find("limits.max_blocks = 10"), std::string::npos) << bounded.err;
+  EXPECT_FALSE(fs::exists(out / "bounded.ngc"));
+  const auto small = run_command(kExe + " post " + (out / "cam.toolpath.csv").string() +
+                                     " --machine linuxcnc-xyzc --max-gcode-bytes 1000 --out " + (out / "small.ngc").string(),
+                                 kSource);
+  EXPECT_EQ(small.exit_code, 2) << small.err;
+  EXPECT_NE(small.err.find("limits.max_gcode_bytes = 1000"), std::string::npos) << small.err;
+  EXPECT_EQ(run_command(kExe + " post " + (out / "cam.toolpath.csv").string() + " --machine linuxcnc-xyzc --max-blocks 0",
+                        kSource)
+                .exit_code,
+            2);
 }
 
 TEST(PostCommand, BadInputIsRejectedWithoutOutput) {

@@ -337,7 +337,9 @@ std::vector<Operation> read_operations(const toml::array* tables, const Job& job
     if (tool) {
       const surface::PartFaces part = part_faces(job, op.part);
       std::vector<Diagnostic> found;
-      for (Diagnostic d : toolpath::validate(plan, tool->tool, part)) {
+      toolpath::PlanOptions planned = plan;  // as the run plans it: with the operation's gouge tolerance
+      if (op.check.gouge_tolerance_mm > 0.0) planned.gouge_tolerance_mm = op.check.gouge_tolerance_mm;  // else reported above
+      for (Diagnostic d : toolpath::validate(planned, tool->tool, part)) {
         if (d.key.rfind("tool.", 0) == 0) continue;  // reported with the [[tool]] itself
         d.key = operation_key(d.key);
         found.push_back(std::move(d));

@@ -82,6 +82,7 @@ const std::map<std::string, std::vector<std::string>> kExpected = {
     {"tool_name_duplicate.toml", {"tool[1].name = \"ball3\"", "unique"}},
     {"scallop_nan.toml", {"operation[0].scallop_mm = nan"}},
     {"scallop_tiny.toml", {"operation[0].scallop_mm = 1e-12", ">= 1e-06 mm"}},
+    {"gouge_tolerance_tiny.toml", {"operation[0].gouge_tolerance_mm = 1e-10", ">= 1e-06 mm"}},
     {"feed_negative.toml", {"operation[0].feed_mm_per_min = -600", "> 0 mm/min"}},
     {"spindle_inf.toml", {"operation[0].spindle_rpm = inf"}},
     {"verify_cell_tiny.toml", {"operation[0].verify_cell_mm = 1e-9", ">= 0.001 mm"}},

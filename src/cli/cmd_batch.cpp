@@ -153,7 +153,8 @@ CLI::App* add_batch_command(CLI::App& app, BatchOptions& options) {
   cmd->add_option("--out", options.out_dir, "Output directory, created when missing")->required();
   cmd->add_option("--sweep", options.sweeps,
                   "KEY=START:STOP:STEP (both ends included) or KEY=V1,V2,...; several make a grid, e.g. "
-                  "design.lambda=0.5:0.8:0.05");
+                  "design.lambda=0.5:0.8:0.05")
+      ->allow_extra_args(false);  // one value per --sweep: a job file after it stays a job file
   cmd->add_option("--jobs,-j", options.jobs, "Jobs at once (0: one per thread)")->check(CLI::Range(0, 1024))->capture_default_str();
   cmd->add_option("--threads", options.threads, "Threads in all (0: all cores), shared by the running jobs")
       ->check(CLI::Range(0, 1024))
@@ -171,7 +172,7 @@ int run_batch_command(const BatchOptions& options, bool quiet) {
   for (const std::string& s : options.sweeps) sweeps.push_back(job::parse_sweep(s));
   std::vector<fs::path> files(options.job_files.begin(), options.job_files.end());
   const job::Shard shard = options.shard.empty() ? job::Shard{} : job::parse_shard(options.shard);
-  plot_columns(options.plot);
+  plot_columns(options.plot);  // a typo in --plot is found before the jobs run
   const std::vector<job::BatchEntry> entries = job::expand_batch(files, sweeps);
   // Usage errors stop the batch before any job runs: unreadable job files, swept keys a job file does not allow.
   for (const job::BatchEntry& e : entries) job::check_overrides(e.job_file, e.overrides);
@@ -205,7 +206,7 @@ CLI::App* add_batch_merge_command(CLI::App& app, BatchMergeOptions& options) {
 }
 
 int run_batch_merge(const BatchMergeOptions& options) {
-  plot_columns(options.plot);
+  plot_columns(options.plot);  // a typo in --plot is found before the jobs run
   std::vector<json> shards;
   for (const std::string& dir : options.shard_dirs) shards.push_back(read_summary(dir));
   const json merged = job::merge_summaries(shards, options.shard_dirs);

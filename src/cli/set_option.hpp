@@ -14,7 +14,8 @@ namespace helicam::cli {
 inline void add_set_option(CLI::App* cmd, std::vector<std::string>& values) {
   cmd->add_option("--set", values,
                   "KEY=VALUE: replace a job-file key, e.g. design.lambda=0.65, parts.cam_base_mm=12, "
-                  "tool.ball3.radius_mm=2.5, operation.cam_finish.scallop_mm=0.001 (repeatable)");
+                  "tool.ball3.radius_mm=2.5, operation.cam_finish.scallop_mm=0.001 (repeatable)")
+      ->allow_extra_args(false);  // one value per --set: a job file after it stays a job file
 }
 
 /// The overrides the --set values give. Throws core::InvalidInput for one that is not KEY=VALUE.

@@ -81,7 +81,8 @@ TEST(BatchCommand, SixJobsOneInvalidDesign) {
 TEST(BatchCommand, MergedShardsEqualTheLocalRun) {
   const std::string sweep = " --sweep design.lambda=0.6:0.7:0.05 --sweep operation.cam.scallop_mm=0.002,0.004 --plot none";
   const fs::path whole = fresh_dir("whole");
-  ASSERT_EQ(run_command(kExe + " batch " + kJob + sweep + " -q --out " + whole.string(), kSource).exit_code, 0);
+  // The sweeps before the job file: each --sweep takes one value, the job file stays a job file.
+  ASSERT_EQ(run_command(kExe + " batch" + sweep + " " + kJob + " -q --out " + whole.string(), kSource).exit_code, 0);
   std::string dirs;
   for (int k = 1; k <= 4; ++k) {
     const fs::path shard = fresh_dir("shard" + std::to_string(k));

@@ -15,20 +15,16 @@
 #include <vtkContextActor.h>
 #include <vtkContextScene.h>
 #include <vtkDoubleArray.h>
-#include <vtkPNGWriter.h>
 #include <vtkPen.h>
 #include <vtkPlot.h>
 #include <vtkPlotLine.h>
 #include <vtkPlotPoints.h>
 #include <vtkRect.h>
-#include <vtkRenderWindow.h>
 #include <vtkRenderer.h>
 #include <vtkSmartPointer.h>
 #include <vtkTable.h>
 #include <vtkTextProperty.h>
-#include <vtkWindowToImageFilter.h>
 
-#include "helicam/core/atomic_file.hpp"
 #include "helicam/core/error.hpp"
 #include "vtk_polydata.hpp"
 
@@ -257,34 +253,7 @@ void write_plot_png(const std::filesystem::path& file, const std::vector<PlotSer
   renderer->AddViewProp(actor);
   scene->SetRenderer(renderer);
 
-  auto window = vtkSmartPointer<vtkRenderWindow>::New();
-  catcher->watch(window);
-  window->SetDisplayId(display);
-  window->SetOffScreenRendering(1);
-  window->SetMultiSamples(0);
-  window->SetSize(width, height);
-  window->AddRenderer(renderer);
-  window->Render();
-
-  auto grab = vtkSmartPointer<vtkWindowToImageFilter>::New();
-  catcher->watch(grab);
-  grab->SetInput(window);
-  grab->ReadFrontBufferOff();
-  grab->SetInputBufferTypeToRGB();
-  grab->Update();
-
-  core::AtomicFile out(file);
-  auto writer = vtkSmartPointer<vtkPNGWriter>::New();
-  catcher->watch(writer);
-  writer->SetInputConnection(grab->GetOutputPort());
-  writer->SetFileName(out.temp_path().c_str());
-  writer->Write();
-  if (catcher->has_error() || writer->GetErrorCode() != 0) {
-    throw core::IoError(file.string() + ": cannot draw or write the plot" +
-                        (catcher->has_error() ? ": " + catcher->first_error() : std::string()));
-  }
-  window->Finalize();
-  out.commit();
+  detail::render_to_png(renderer, display, width, height, file, *catcher, "draw or write the plot");
 }
 
 }  // namespace helicam::preview

@@ -341,34 +341,8 @@ RenderStats render_png(const std::filesystem::path& png, const JobPreview& job, 
   }
 
   auto catcher = vtkSmartPointer<detail::VtkErrorCatcher>::New();
-  auto window = vtkSmartPointer<vtkRenderWindow>::New();
-  catcher->watch(window);
-  window->SetDisplayId(display);
-  window->SetOffScreenRendering(1);
-  window->SetMultiSamples(0);
-  window->SetSize(options.width_px, options.height_px);
-  window->AddRenderer(renderer);
-  window->Render();
-
-  auto grab = vtkSmartPointer<vtkWindowToImageFilter>::New();
-  catcher->watch(grab);
-  grab->SetInput(window);
-  grab->ReadFrontBufferOff();
-  grab->SetInputBufferTypeToRGB();
-  grab->Update();
-
-  core::AtomicFile file(png);
-  auto writer = vtkSmartPointer<vtkPNGWriter>::New();
-  catcher->watch(writer);
-  writer->SetInputConnection(grab->GetOutputPort());
-  writer->SetFileName(file.temp_path().c_str());
-  writer->Write();
-  if (catcher->has_error() || writer->GetErrorCode() != 0) {
-    throw core::IoError(png.string() + ": cannot render or write the preview picture" +
-                        (catcher->has_error() ? ": " + catcher->first_error() : std::string()));
-  }
-  window->Finalize();
-  file.commit();
+  detail::render_to_png(renderer, display, options.width_px, options.height_px, png, *catcher,
+                        "render or write the preview picture");
   stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return stats;
 }
@@ -392,5 +366,42 @@ OperationPictures render_operation_pngs(const std::filesystem::path& dir, const 
   }
   return out;
 }
+
+
+namespace detail {
+
+void render_to_png(vtkRenderer* renderer, _XDisplay* display, int width, int height, const std::filesystem::path& png,
+                   VtkErrorCatcher& catcher, const std::string& what) {
+  auto window = vtkSmartPointer<vtkRenderWindow>::New();
+  catcher.watch(window);
+  window->SetDisplayId(display);
+  window->SetOffScreenRendering(1);
+  window->SetMultiSamples(0);
+  window->SetSize(width, height);
+  window->AddRenderer(renderer);
+  window->Render();
+
+  auto grab = vtkSmartPointer<vtkWindowToImageFilter>::New();
+  catcher.watch(grab);
+  grab->SetInput(window);
+  grab->ReadFrontBufferOff();
+  grab->SetInputBufferTypeToRGB();
+  grab->Update();
+
+  core::AtomicFile file(png);
+  auto writer = vtkSmartPointer<vtkPNGWriter>::New();
+  catcher.watch(writer);
+  writer->SetInputConnection(grab->GetOutputPort());
+  writer->SetFileName(file.temp_path().c_str());
+  writer->Write();
+  if (catcher.has_error() || writer->GetErrorCode() != 0) {
+    throw core::IoError(png.string() + ": cannot " + what +
+                        (catcher.has_error() ? ": " + catcher.first_error() : std::string()));
+  }
+  window->Finalize();
+  file.commit();
+}
+
+}  // namespace detail
 
 }  // namespace helicam::preview

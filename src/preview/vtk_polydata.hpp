@@ -10,6 +10,7 @@
 #include <vtkCommand.h>
 #include <vtkObject.h>
 #include <vtkPolyData.h>
+#include <vtkRenderer.h>
 #include <vtkSmartPointer.h>
 
 #include "helicam/mesh/tessellate.hpp"
@@ -53,6 +54,12 @@ class VtkErrorCatcher : public vtkCommand {
 };
 
 void check_options(const PreviewOptions& options);
+
+/// Renders `renderer` off screen on `display` at width x height and writes the picture to `png` atomically.
+/// Errors VTK reports through `catcher` (which also watches the window, grabber and writer) or a failed write throw
+/// core::IoError "<png>: cannot <what>".
+void render_to_png(vtkRenderer* renderer, _XDisplay* display, int width, int height, const std::filesystem::path& png,
+                   VtkErrorCatcher& catcher, const std::string& what);
 
 vtkSmartPointer<vtkPolyData> part_polydata(const mesh::TriMesh& mesh, const std::vector<mesh::FaceRef>& faces);
 vtkSmartPointer<vtkPolyData> toolpath_polydata(const toolpath::Toolpath& path, const ToolpathAnnotations& notes,

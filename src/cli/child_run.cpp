@@ -28,11 +28,8 @@ namespace {
 std::vector<std::string> errors_in(const fs::path& log) {
   std::vector<std::string> errors;
   std::ifstream in(log);
-  std::string line;
-  for (const std::string prefix : {"helicam: error: ", "helicam: critical: "}) {
-    in.clear();
-    in.seekg(0);
-    while (std::getline(in, line)) {
+  for (std::string line; std::getline(in, line);) {
+    for (const std::string prefix : {"helicam: error: ", "helicam: critical: "}) {
       if (line.rfind(prefix, 0) == 0) errors.push_back(line.substr(prefix.size()));
     }
   }

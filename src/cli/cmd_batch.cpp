@@ -23,16 +23,7 @@ namespace {
 
 constexpr int kExitFailed = 4;
 
-/// Result fields a plot column may end with ("<operation>.<field>", "design.<field>", "total.<field>").
-const std::vector<std::string> kPlotFields = {
-    "U", "z_E", "z_O", "lambda", "h_mm", "R_f_mm", "R_a_mm", "ratio_carrier_fixed", "mean_teeth_on_working_flank",
-    "max_tooth_length_variation_mm", "jam_margin_deg", "slot_wall_R_f_mm", "velocity_jump_mm_per_rad", "ok", "passes",
-    "poses", "blocks", "scallop_target_mm", "stepover_mm", "cut_length_mm", "machining_time_min", "min_band_fraction",
-    "max_root_residual_mm",
-    "worst_gouge_mm", "min_body_clearance_mm", "gcode_bytes", "simulated_max_gouge_mm", "simulated_max_scallop_mm",
-    "simulated_root_residual_mm"};
-
-/// The columns to plot: "none", empty (the defaults), or a comma-separated list checked against kPlotFields.
+/// The columns to plot: "none", empty (the defaults), or a comma-separated list checked against job::result_fields().
 std::vector<std::string> plot_columns(const std::string& spec) {
   std::vector<std::string> columns;
   if (spec == "none") return columns;
@@ -42,12 +33,13 @@ std::vector<std::string> plot_columns(const std::string& spec) {
     columns.push_back(rest.substr(0, comma));
     rest = comma == std::string::npos ? "" : rest.substr(comma + 1);
   }
+  const std::vector<std::string> fields = job::result_fields();
   for (const std::string& c : columns) {
     const std::size_t dot = c.rfind('.');
     const std::string field = dot == std::string::npos ? "" : c.substr(dot + 1);
-    if (dot == 0 || std::find(kPlotFields.begin(), kPlotFields.end(), field) == kPlotFields.end()) {
+    if (dot == 0 || std::find(fields.begin(), fields.end(), field) == fields.end()) {
       std::string allowed;
-      for (const auto& f : kPlotFields) allowed += (allowed.empty() ? "" : ", ") + f;
+      for (const auto& f : fields) allowed += (allowed.empty() ? "" : ", ") + f;
       throw core::InvalidInput({{"--plot", "", 0, 0, c,
                                  "a summary column <operation|design|total>.<field>, fields: " + allowed + "; or none"}});
     }
@@ -167,7 +159,7 @@ CLI::App* add_batch_command(CLI::App& app, BatchOptions& options) {
   return cmd;
 }
 
-int run_batch_command(const BatchOptions& options, bool quiet) {
+int run_batch_command(const BatchOptions& options) {
   std::vector<job::Sweep> sweeps;
   for (const std::string& s : options.sweeps) sweeps.push_back(job::parse_sweep(s));
   std::vector<fs::path> files(options.job_files.begin(), options.job_files.end());
@@ -178,7 +170,7 @@ int run_batch_command(const BatchOptions& options, bool quiet) {
   for (const job::BatchEntry& e : entries) job::check_overrides(e.job_file, e.overrides);
 
   install_interrupt_handlers();
-  ProgressDisplay progress(!quiet);
+  ProgressDisplay progress(!options.quiet);
   job::BatchOptions run;
   run.jobs = options.jobs;
   run.threads = options.threads;

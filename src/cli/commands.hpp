@@ -55,12 +55,13 @@ struct BatchOptions {
   std::string shard;                   ///< "K/N", empty: the whole batch
   bool verify = false;                 ///< run helicam verify for each job
   std::string plot;                    ///< columns to plot, empty: the defaults, "none": no plot
+  bool quiet = false;                  ///< no progress lines (-q)
 };
 
 /// Registers `helicam batch`.
 CLI::App* add_batch_command(CLI::App& app, BatchOptions& options);
 /// Runs it: exit 0 when every job is ok, 4 when one failed (its row says why), 2 for bad usage.
-int run_batch_command(const BatchOptions& options, bool quiet);
+int run_batch_command(const BatchOptions& options);
 
 struct BatchMergeOptions {
   std::vector<std::string> shard_dirs;  ///< output folders of helicam batch --shard K/N

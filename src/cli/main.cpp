@@ -65,10 +65,10 @@ int main(int argc, char** argv) {
   }
 
   spdlog::set_level(quiet ? spdlog::level::warn : verbose ? spdlog::level::debug : spdlog::level::info);
-  run.quiet = verify.quiet = preview.quiet = quiet;
+  run.quiet = verify.quiet = preview.quiet = batch.quiet = quiet;
 
   try {
-    if (batch_cmd->parsed()) return helicam::cli::run_batch_command(batch, quiet);
+    if (batch_cmd->parsed()) return helicam::cli::run_batch_command(batch);
     if (merge_cmd->parsed()) return helicam::cli::run_batch_merge(merge);
     if (design_cmd->parsed()) return helicam::cli::run_design(design);
     if (cad_cmd->parsed()) return helicam::cli::run_cad(cad);

@@ -47,31 +47,47 @@ json value_json(const std::string& toml_value) {
   return toml_value;
 }
 
+/// Design figures of the summary: column name and where report.json's design holds it.
+struct DesignField {
+  const char* name;
+  std::vector<const char*> path;
+};
+const std::vector<DesignField> kDesignFields = {
+    {"U", {"U"}}, {"z_E", {"z_E"}}, {"z_O", {"z_O"}}, {"lambda", {"lambda"}}, {"h_mm", {"h_mm"}},
+    {"R_f_mm", {"R_f_mm"}}, {"R_a_mm", {"R_a_mm"}}, {"ratio_carrier_fixed", {"ratios", "carrier_fixed"}},
+    {"mean_teeth_on_working_flank", {"meshing", "mean_teeth_on_working_flank"}},
+    {"max_tooth_length_variation_mm", {"meshing", "max_tooth_length_variation_mm"}},
+    {"jam_margin_deg", {"jam_margin_deg"}}, {"slot_wall_R_f_mm", {"slot_wall_mm", "R_f"}},
+    {"velocity_jump_mm_per_rad", {"velocity_jump_mm_per_rad"}}};
+/// Each operation's figures (numbers of its report entry; absent or null ones are left out).
+const std::vector<const char*> kOperationFields = {"passes", "poses", "blocks", "scallop_target_mm", "stepover_mm",
+                                                   "cut_length_mm", "machining_time_min", "min_band_fraction",
+                                                   "max_root_residual_mm", "worst_gouge_mm", "min_body_clearance_mm",
+                                                   "gcode_bytes"};
+/// Each simulated operation's figures.
+const std::vector<const char*> kSimulatedFields = {"simulated_max_gouge_mm", "simulated_max_scallop_mm",
+                                                   "simulated_root_residual_mm"};
+/// The totals over the operations.
+const std::vector<const char*> kTotalFields = {"machining_time_min", "blocks"};
+
 /// Results columns of a report, flattened: design figures, each operation's figures, totals.
 json results_of(const json& report) {
   json r = json::object();
-  const json& d = report.at("design");
-  for (const char* key : {"U", "z_E", "z_O", "lambda", "h_mm", "R_f_mm", "R_a_mm"}) r[std::string("design.") + key] = d.at(key);
-  r["design.ratio_carrier_fixed"] = d.at("ratios").at("carrier_fixed");
-  r["design.mean_teeth_on_working_flank"] = d.at("meshing").at("mean_teeth_on_working_flank");
-  r["design.max_tooth_length_variation_mm"] = d.at("meshing").at("max_tooth_length_variation_mm");
-  r["design.jam_margin_deg"] = d.at("jam_margin_deg");
-  r["design.slot_wall_R_f_mm"] = d.at("slot_wall_mm").at("R_f");
-  r["design.velocity_jump_mm_per_rad"] = d.at("velocity_jump_mm_per_rad");
+  for (const DesignField& f : kDesignFields) {
+    const json* v = &report.at("design");
+    for (const char* key : f.path) v = &v->at(key);
+    r[std::string("design.") + f.name] = *v;
+  }
   double time_min = 0.0;
   long long blocks = 0;
   for (const json& op : report.at("operations")) {
     const std::string p = op.at("name").get<std::string>() + ".";
     r[p + "ok"] = op.at("ok").get<bool>() ? 1 : 0;
-    for (const char* key : {"passes", "poses", "blocks", "scallop_target_mm", "stepover_mm", "cut_length_mm",
-                            "machining_time_min", "min_band_fraction",
-                            "max_root_residual_mm", "worst_gouge_mm", "min_body_clearance_mm", "gcode_bytes"}) {
+    for (const char* key : kOperationFields) {
       if (op.contains(key) && op.at(key).is_number()) r[p + key] = op.at(key);
     }
     if (op.value("verified", false)) {
-      for (const char* key : {"simulated_max_gouge_mm", "simulated_max_scallop_mm", "simulated_root_residual_mm"}) {
-        r[p + key] = op.at(key);
-      }
+      for (const char* key : kSimulatedFields) r[p + key] = op.at(key);
     }
     time_min += op.value("machining_time_min", 0.0);
     blocks += op.value("blocks", 0LL);
@@ -99,7 +115,26 @@ void check_job_folder(const fs::path& dir) {
   }
 }
 
+/// A summary of `rows` (in index order) of the batch `description`.
+json make_summary(const json& description, json rows) {
+  int failed = 0;
+  for (const json& row : rows) failed += row.at("exit_code").get<int>() != 0 ? 1 : 0;
+  return {{"batch", description}, {"rows", std::move(rows)}, {"ok", failed == 0}, {"failed", failed}};
+}
+
 }  // namespace
+
+std::vector<std::string> result_fields() {
+  std::vector<std::string> fields;
+  for (const DesignField& f : kDesignFields) fields.emplace_back(f.name);
+  fields.emplace_back("ok");
+  for (const auto* list : {&kOperationFields, &kSimulatedFields, &kTotalFields}) {
+    for (const char* f : *list) {
+      if (std::find(fields.begin(), fields.end(), f) == fields.end()) fields.emplace_back(f);
+    }
+  }
+  return fields;
+}
 
 json batch_description(const std::vector<fs::path>& job_files, const std::vector<Sweep>& sweeps, std::size_t total_jobs,
                        const Shard& shard) {
@@ -189,9 +224,7 @@ json run_batch(const std::vector<BatchEntry>& entries, const json& description, 
     throw core::Cancelled();
   }
 
-  int failed = 0;
-  for (const json& row : rows) failed += row.at("exit_code").get<int>() != 0 ? 1 : 0;
-  json summary = {{"batch", description}, {"rows", rows}, {"ok", failed == 0}, {"failed", failed}};
+  const json summary = make_summary(description, rows);
   write_summary(out_dir, summary);
   return summary;
 }
@@ -272,12 +305,8 @@ json merge_summaries(const std::vector<json>& shards, const std::vector<std::str
   if (rows.size() != total) bad(0, fmt::format("the shards hold {} of the batch's {} jobs", rows.size(), total));
   description["shard"] = {{"k", 1}, {"n", 1}};
   json merged_rows = json::array();
-  int failed = 0;
-  for (auto& [index, row] : rows) {
-    failed += row.at("exit_code").get<int>() != 0 ? 1 : 0;
-    merged_rows.push_back(std::move(row));
-  }
-  return {{"batch", description}, {"rows", merged_rows}, {"ok", failed == 0}, {"failed", failed}};
+  for (auto& [index, row] : rows) merged_rows.push_back(std::move(row));
+  return make_summary(description, std::move(merged_rows));
 }
 
 void write_summary(const fs::path& out_dir, const json& summary) {

@@ -50,6 +50,9 @@ struct BatchOptions {
 nlohmann::json batch_description(const std::vector<std::filesystem::path>& job_files, const std::vector<Sweep>& sweeps,
                                  std::size_t total_jobs, const Shard& shard);
 
+/// The fields a results column ends with: "<field>" of "design.<field>", "<operation>.<field>", "total.<field>".
+std::vector<std::string> result_fields();
+
 /// The summary row of a finished job: index, id, job, parameters, status, exit code, errors, and the results
 /// columns taken from its report (design figures, each operation's figures, totals).
 nlohmann::json summary_row(const BatchEntry& entry, const JobOutcome& outcome);

@@ -1,6 +1,6 @@
 // helicam_cl_grid: helicam's side of the comparison with OpenCAMLib (bench/compare_opencamlib.py). On one wave of
 // the D2 cam face meshed with about --triangles triangles: fixed-axis (3-axis) ball CL points over a polar grid,
-// computed on the exact surface (toolpath::drop_ball) and gouge-checked against the mesh (an early-exit query: is
+// computed on the exact surface (toolpath::drop_cutter) and gouge-checked against the mesh (an early-exit query: is
 // any triangle within R - tolerance of the ball centre?), timed on 1 and more threads; their error against the
 // reference answer (cl_reference.hpp); the mesh written as binary STL and the reference heights of the peer's
 // (coarser) grid written as CSV for the peer. Prints one JSON object. Options: see usage().
@@ -118,6 +118,8 @@ std::vector<double> reference(const surface::PartFaces& part, const std::vector<
 int run(const Options& o) {
   const surface::PartFaces part = surface::wave_generator_faces(d2());
   const double R = o.radius_mm;
+  toolpath::Tool ball;
+  ball.radius_mm = R;
   const Eigen::Vector2d sector = bench::cam_wave_sector(part, 2);  // D2: U = 2 waves
   const double phi0 = sector[0], phi1 = sector[1];
 
@@ -145,7 +147,7 @@ int run(const Options& o) {
   std::vector<char> gouge(n);
   // The timed work per point: the exact CL, then the early-exit ball query against the mesh.
   const auto cl_and_check = [&](std::size_t i) {
-    const std::optional<toolpath::DropContact> c = toolpath::drop_ball(part, pts[i].x(), pts[i].y(), R);
+    const std::optional<toolpath::DropContact> c = toolpath::drop_cutter(part, pts[i].x(), pts[i].y(), ball);
     z[i] = c->center_mm.z();
     gouge[i] = index.ball_meets_mesh(c->center_mm, check_radius) ? 1 : 0;
   };
@@ -166,7 +168,7 @@ int run(const Options& o) {
   // The check can fail: every pose moved 2 tolerances deeper along its contact normal must read as a gouge.
   std::vector<char> caught(n);
   core::parallel_for(n, 0, [&](std::size_t i) {
-    const std::optional<toolpath::DropContact> c = toolpath::drop_ball(part, pts[i].x(), pts[i].y(), R);
+    const std::optional<toolpath::DropContact> c = toolpath::drop_cutter(part, pts[i].x(), pts[i].y(), ball);
     const Eigen::Vector3d normal = (c->center_mm - c->contact_mm) / R;
     caught[i] = index.ball_meets_mesh(c->center_mm - 2.0 * o.gouge_tolerance_mm * normal, check_radius) ? 1 : 0;
   });
@@ -178,7 +180,7 @@ int run(const Options& o) {
   const std::vector<Eigen::Vector2d> peer = bench::polar_grid(part, phi0, phi1, R, o.peer_rows, o.peer_columns);
   const std::vector<double> peer_ref = reference(part, peer, R);
   std::vector<double> peer_z(peer.size());
-  for (std::size_t i = 0; i < peer.size(); ++i) peer_z[i] = toolpath::drop_ball(part, peer[i].x(), peer[i].y(), R)->center_mm.z();
+  for (std::size_t i = 0; i < peer.size(); ++i) peer_z[i] = toolpath::drop_cutter(part, peer[i].x(), peer[i].y(), ball)->center_mm.z();
   const ErrorStats peer_err = errors(peer_z, peer_ref);
   if (!o.peer_grid.empty()) {
     std::ofstream f(o.peer_grid);

@@ -1,6 +1,6 @@
 #pragma once
 /// \file The reference answer the 3-axis CL heights are compared with, derived apart from
-/// toolpath::drop_ball: the highest of every way the ball (axis +z, radius R, centre above (x, y)) can touch
+/// toolpath::drop_cutter (ball): the highest of every way the ball (axis +z, radius R, centre above (x, y)) can touch
 /// the exact upward faces,
 ///  - tangent inside a flank: the centre lies on the flank's offset surface S + R n, which is again a screw
 ///    surface (reachability.hpp): contact radius r from the centre's distance rho by Newton

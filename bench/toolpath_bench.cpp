@@ -207,6 +207,11 @@ BENCHMARK(BM_SimulateCamPatch)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->U
 struct CamWave {
   surface::PartFaces part = surface::wave_generator_faces(d2());
   double radius_mm = 3.0;
+  toolpath::Tool ball = [] {
+    toolpath::Tool t;
+    t.radius_mm = 3.0;
+    return t;
+  }();
   mesh::TessellationResult mesh;
   std::unique_ptr<collision::BallIndex> index;
   std::vector<Eigen::Vector2d> grid;
@@ -221,7 +226,7 @@ struct CamWave {
     mesh = bench::wave_mesh(part, o);
     index = std::make_unique<collision::BallIndex>(mesh.mesh);
     grid = bench::polar_grid(part, sector[0], sector[1], radius_mm, 100, 2000);
-    for (const Eigen::Vector2d& p : grid) centres.push_back(toolpath::drop_ball(part, p.x(), p.y(), radius_mm)->center_mm);
+    for (const Eigen::Vector2d& p : grid) centres.push_back(toolpath::drop_cutter(part, p.x(), p.y(), ball)->center_mm);
   }
 };
 
@@ -232,13 +237,13 @@ CamWave& cam_wave(std::size_t triangles) {
   return *w;
 }
 
-/// Exact 3-axis ball CL points (toolpath::drop_ball) on the cam wave's grid; items = CL points.
+/// Exact 3-axis ball CL points (toolpath::drop_cutter) on the cam wave's grid; items = CL points.
 void BM_DropBall(benchmark::State& state) {
   const CamWave& w = cam_wave(20000);
   std::size_t i = 0;
   for (auto _ : state) {
     const Eigen::Vector2d& p = w.grid[i];
-    benchmark::DoNotOptimize(toolpath::drop_ball(w.part, p.x(), p.y(), w.radius_mm));
+    benchmark::DoNotOptimize(toolpath::drop_cutter(w.part, p.x(), p.y(), w.ball));
     i = i + 1 == w.grid.size() ? 0 : i + 1;
   }
   state.SetItemsProcessed(state.iterations());

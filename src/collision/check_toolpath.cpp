@@ -66,16 +66,22 @@ std::vector<core::Diagnostic> validate(const CheckOptions& o) {
   return out;
 }
 
-double ball_sample_spacing_mm(double R, const CheckOptions& o) {
+double end_sample_spacing_mm(const toolpath::Tool& tool, const CheckOptions& o) {
   const double m = o.motion_miss_mm;
-  const double reach = std::max(R - o.gouge_tolerance_mm, 0.5 * m);
+  if (tool.shape != toolpath::ToolShape::Ball) return 2.0 * m;
+  const double reach = std::max(tool.radius_mm - o.gouge_tolerance_mm, 0.5 * m);
   return 2.0 * std::sqrt(std::max(m * (2.0 * reach - m), m * m));
 }
 
 namespace detail {
 
 Evaluator::Evaluator(const GougeChecker& checker, const toolpath::Tool& tool, const CheckOptions& options)
-    : checker_(&checker), options_(options), radius_(tool.radius_mm) {
+    : checker_(&checker),
+      options_(options),
+      tool_(tool),
+      ball_(tool.shape == toolpath::ToolShape::Ball),
+      radius_(tool.radius_mm),
+      corner_(toolpath::corner_radius_of(tool)) {
   std::vector<core::Diagnostic> problems = validate(options);
   for (core::Diagnostic d : toolpath::validate(tool)) {
     d.key = "tool." + d.key;
@@ -83,11 +89,29 @@ Evaluator::Evaluator(const GougeChecker& checker, const toolpath::Tool& tool, co
   }
   if (!problems.empty()) throw core::InvalidInput(problems);
   pieces_ = body_pieces(tool, options.cone_step_mm, options.clearance_mm + options.clearance_report_range_mm);
-  bodies_.push_back(ToolPart::Ball);
+  bodies_.push_back(ToolPart::End);
   for (const BodyPiece& p : pieces_) {
     if (std::find(bodies_.begin(), bodies_.end(), p.part) == bodies_.end()) bodies_.push_back(p.part);
-    lever_ = std::max(lever_, p.z_end_mm - radius_);
+    lever_ = std::max(lever_, p.z_end_mm - corner_);
   }
+}
+
+void Evaluator::check_vertical(const Pose& pose, std::size_t index) const {
+  constexpr double kTolerance = 1e-9;  // of the unit axis' x and y
+  const Vec a = pose.axis.normalized();
+  if (ball_ || (std::abs(a.x()) <= kTolerance && std::abs(a.y()) <= kTolerance && a.z() > 0.0)) return;
+  throw core::InvalidInput({problem(
+      "tool.shape", static_cast<double>(index),
+      fmt::format("a {} end is checked with its axis along the part axis (+z, 4-axis); pose {} has the axis ({}, {}, {}): "
+                  "use a ball end mill for tilted tool axes",
+                  toolpath::shape_name(tool_.shape), index, a.x(), a.y(), a.z()))});
+}
+
+/// A flat or bull end (axis +z) at the pose against the part: the drop of the tool at the CL point's (x, y) is the
+/// lowest CL height at which the end and the cylinder above it hold no material (the part is its upper faces over a
+/// solid body: toolpath/drop_cutter.hpp), so the pose is that far too deep, measured along the axis.
+std::optional<toolpath::DropContact> Evaluator::drop(const Pose& pose) const {
+  return toolpath::drop_cutter(checker_->part(), pose.center_mm.x(), pose.center_mm.y(), tool_);
 }
 
 PositionCheck Evaluator::evaluate(const Pose& pose) const {
@@ -110,10 +134,31 @@ PositionCheck Evaluator::evaluate(const Pose& pose) const {
 
   // Ball: exact distance of the centre to the part. At its own contact the distance is R, not less.
   const Vec& c = pose.center_mm;
-  {
+  if (!ball_) {
+    BodyClearance& bc = part_c[slot(ToolPart::End)];
+    bc.min_clearance_mm = range;
+    if (const std::optional<toolpath::DropContact> d = drop(pose)) {
+      const double clearance = c.z() - d->center_mm.z();  // along the axis
+      if (clearance <= range) {
+        bc.measured = true;
+        bc.min_clearance_mm = clearance;
+      }
+      if (-clearance > tol) {
+        GougeEvent e;
+        e.kind = EventKind::Gouge;
+        e.body = ToolPart::End;
+        e.face = mesh::FaceRef{mesh::FaceKind::Flank, d->flank};
+        e.depth_mm = -clearance;
+        e.location_mm = d->contact_mm;
+        e.tool_point_mm = c;
+        keep(part_e[slot(ToolPart::End)], e);
+      }
+    }
+  }
+  if (ball_) {
     PartDistance d = ck.distance_to_part(c, radius_ + range);
     if (!d.found && ck.inside_part(c)) d = ck.distance_to_part(c);
-    BodyClearance& bc = part_c[slot(ToolPart::Ball)];
+    BodyClearance& bc = part_c[slot(ToolPart::End)];
     if (d.found) {
       const double clearance = d.signed_distance_mm - radius_;
       bc.measured = true;
@@ -121,40 +166,45 @@ PositionCheck Evaluator::evaluate(const Pose& pose) const {
       if (-clearance > tol) {
         GougeEvent e;
         e.kind = EventKind::Gouge;
-        e.body = ToolPart::Ball;
+        e.body = ToolPart::End;
         e.face = d.face;
         e.depth_mm = -clearance;
         e.location_mm = d.point_mm;
         e.tool_point_mm = c;
-        keep(part_e[slot(ToolPart::Ball)], e);
+        keep(part_e[slot(ToolPart::End)], e);
       }
     } else {
       bc.min_clearance_mm = range;
     }
+  }
+  // Obstacles: the end lies within the sphere of radius R about the CL point (the ball itself; a flat or bull end's
+  // disc of radius R - r grown by r), which keeps the clearance.
+  {
     if (obstacles) {
       const double need = radius_ + options_.clearance_mm;
       const SegmentDistance s = ck.segment_distance_to_obstacles(c, c, need + range);
-      BodyClearance& oc = obst_c[slot(ToolPart::Ball)];
+      BodyClearance& oc = obst_c[slot(ToolPart::End)];
       oc.min_clearance_mm = s.found ? s.distance_mm - radius_ : options_.clearance_mm + range;
       oc.measured = s.found;
       if (s.found && s.distance_mm < need) {
         GougeEvent e;
         e.kind = EventKind::Collision;
-        e.body = ToolPart::Ball;
+        e.body = ToolPart::End;
         e.obstacle = ck.obstacle_label(s.obstacle);
         e.depth_mm = radius_ - s.distance_mm;
         e.required_clearance_mm = options_.clearance_mm;
         e.location_mm = s.mesh_point_mm;
         e.tool_point_mm = s.segment_point_mm;
-        keep(obst_e[slot(ToolPart::Ball)], e);
+        keep(obst_e[slot(ToolPart::End)], e);
       }
     }
   }
 
   if (options_.check_bodies) {
     for (const BodyPiece& p : pieces_) {
-      const Vec a = piece_point(pose, radius_, p.z_begin_mm);
-      const Vec b = piece_point(pose, radius_, p.z_end_mm);
+      if (p.cutting && !ball_) continue;  // in the drop: the cylinder of radius R above a flat or bull end
+      const Vec a = piece_point(pose, corner_, p.z_begin_mm);
+      const Vec b = piece_point(pose, corner_, p.z_end_mm);
       const std::size_t k = slot(p.part);
       // Against the part (mesh): the flute with the gouge tolerance, the others with the clearance; both
       // made safe against the mesh deviation eps (the exact surface lies within eps of the mesh).
@@ -214,7 +264,7 @@ PositionCheck Evaluator::evaluate(const Pose& pose) const {
   PositionCheck out;
   for (const ToolPart body : bodies_) {
     const std::size_t k = slot(body);
-    if (body != ToolPart::Ball && !options_.check_bodies) continue;
+    if (body != ToolPart::End && !options_.check_bodies) continue;
     if (part_e[k]) out.events.push_back(*part_e[k]);
     if (obst_e[k]) out.events.push_back(*obst_e[k]);
     out.part_clearance.push_back(part_c[k]);
@@ -228,13 +278,18 @@ bool Evaluator::clear(const Pose& pose) const {
   const double tol = options_.gouge_tolerance_mm;
   const double eps = ck.mesh_deviation_mm();
   const Vec& c = pose.center_mm;
-  const PartDistance d = ck.distance_to_part(c, radius_ - tol);
-  if (d.found || ck.inside_part(c)) return false;
+  if (ball_) {
+    const PartDistance d = ck.distance_to_part(c, radius_ - tol);
+    if (d.found || ck.inside_part(c)) return false;
+  } else if (const std::optional<toolpath::DropContact> d = drop(pose); d && d->center_mm.z() - c.z() > tol) {
+    return false;
+  }
   if (ck.segment_near_obstacles(c, c, radius_ + options_.clearance_mm)) return false;
   if (!options_.check_bodies) return true;
   for (const BodyPiece& p : pieces_) {
-    const Vec a = piece_point(pose, radius_, p.z_begin_mm);
-    const Vec b = piece_point(pose, radius_, p.z_end_mm);
+    if (p.cutting && !ball_) continue;
+    const Vec a = piece_point(pose, corner_, p.z_begin_mm);
+    const Vec b = piece_point(pose, corner_, p.z_end_mm);
     const double reach = p.cutting ? p.radius_mm - eps - tol : p.radius_mm + eps + options_.clearance_mm;
     if (ck.segment_near_part(a, b, reach, p.extend_below_mm, p.extend_above_mm)) return false;
     if (ck.segment_near_obstacles(a, b, p.radius_mm + options_.clearance_mm, p.extend_below_mm, p.extend_above_mm)) {
@@ -255,8 +310,8 @@ double Evaluator::body_clearance(const Pose& pose) const {
     if (s.found) best = std::min(best, s.distance_mm - radius_);
   }
   for (const BodyPiece& p : pieces_) {
-    const Vec a = piece_point(pose, radius_, p.z_begin_mm);
-    const Vec b = piece_point(pose, radius_, p.z_end_mm);
+    const Vec a = piece_point(pose, corner_, p.z_begin_mm);
+    const Vec b = piece_point(pose, corner_, p.z_end_mm);
     if (!p.cutting) {
       const SegmentDistance s = ck.segment_distance_to_part(a, b, p.radius_mm + eps + std::max(best, 0.0),
                                                             p.extend_below_mm, p.extend_above_mm);
@@ -278,7 +333,9 @@ constexpr std::size_t kSamplesBetweenStopChecks = 256;
 
 PositionCheck check_pose(const GougeChecker& checker, const Pose& pose, const toolpath::Tool& tool,
                          const CheckOptions& options) {
-  return detail::Evaluator(checker, tool, options).evaluate(pose);
+  const detail::Evaluator ev(checker, tool, options);
+  ev.check_vertical(pose, 0);
+  return ev.evaluate(pose);
 }
 
 namespace {
@@ -333,7 +390,7 @@ struct MoveCheck {
 bool clear_by(const std::vector<BodyClearance>& part, const std::vector<BodyClearance>& obstacle,
               const CheckOptions& o, double margin_mm) {
   for (const BodyClearance& c : part) {
-    const bool cutting = c.body == ToolPart::Ball || c.body == ToolPart::Flute;
+    const bool cutting = c.body == ToolPart::End || c.body == ToolPart::Flute;
     const double threshold = cutting ? -o.gouge_tolerance_mm : o.clearance_mm;
     if (c.measured && !(c.min_clearance_mm >= threshold + margin_mm)) return false;
   }
@@ -356,12 +413,12 @@ int move_steps(const toolpath::Toolpath& path, std::size_t i, const detail::Eval
     const double rho = std::hypot(a.center_mm.x(), a.center_mm.y());
     const double p = screw->pitch_mm_per_rad;
     const double du = std::abs(screw->angle_rad);
-    n = std::ceil(du * std::hypot(rho, p) / s_ball);
+    n = std::ceil(du * std::hypot(rho + ev.end_reach_mm(), p) / s_ball);
     if (bodies) n = std::max(n, std::ceil(du * std::hypot(rho + ev.lever_mm(), p) / s_body));
   } else {
     const double length = (b.center_mm - a.center_mm).norm();
     const double turn = axis_angle(a.axis, b.axis);
-    n = std::ceil(length / s_ball);
+    n = std::ceil((length + ev.end_reach_mm() * turn) / s_ball);
     if (bodies) n = std::max(n, std::ceil((length + ev.lever_mm() * turn) / s_body));
   }
   return static_cast<int>(std::clamp(n, 1.0, 1e7));
@@ -526,9 +583,10 @@ GougeReport check_toolpath(const GougeChecker& checker, const toolpath::Toolpath
                                       fmt::format("a path of {} poses needs {} moves", path.poses.size(), path.poses.size() - 1))});
   }
 
+  for (std::size_t i = 0; i < path.poses.size(); ++i) ev.check_vertical(path.poses[i], i);
+
   GougeReport report;
-  const double R = tool.radius_mm;
-  const double s_ball = ball_sample_spacing_mm(R, options);
+  const double s_ball = end_sample_spacing_mm(tool, options);
   const double s_body = 2.0 * options.body_motion_miss_mm;
   report.ball_sample_spacing_mm = s_ball;
   report.body_sample_step_mm = options.check_bodies ? s_body : 0.0;

@@ -20,7 +20,7 @@ std::size_t GougeReport::collision_count() const { return events.size() - gouge_
 
 std::string body_name(toolpath::ToolPart part) {
   switch (part) {
-    case toolpath::ToolPart::Ball: return "ball";
+    case toolpath::ToolPart::End: return "end";
     case toolpath::ToolPart::Flute: return "flute";
     case toolpath::ToolPart::Neck: return "neck";
     case toolpath::ToolPart::Shank: return "shank";
@@ -43,7 +43,7 @@ std::string face_name(const mesh::FaceRef& face) {
 }
 
 std::string describe(const GougeEvent& e) {
-  std::string body = body_name(e.body);
+  std::string body = e.body == toolpath::ToolPart::End ? "tool end" : body_name(e.body);
   if (e.body == toolpath::ToolPart::Holder && e.holder_index >= 0) body += fmt::format(" piece {}", e.holder_index);
   const std::string where = e.on_move ? fmt::format("on move {} at {:.3f}", e.pose, e.move_parameter)
                                       : fmt::format("at pose {}", e.pose);

@@ -7,10 +7,10 @@ namespace helicam::collision {
 
 std::vector<BodyPiece> body_pieces(const toolpath::Tool& tool, double cone_step_mm, double end_reach_mm) {
   std::vector<BodyPiece> out;
-  double ball_top_radius = tool.radius_mm;
+  double end_top_radius = tool.radius_mm;
   for (const toolpath::ToolSection& s : toolpath::envelope(tool)) {
-    if (s.part == toolpath::ToolPart::Ball) {  // checked as a sphere, exactly
-      ball_top_radius = s.r_end_mm;
+    if (s.part == toolpath::ToolPart::End) {  // checked exactly: a ball by its centre, a flat or bull end by the drop
+      end_top_radius = s.r_end_mm;
       continue;
     }
     if (!(s.z_end_mm > s.z_begin_mm)) continue;
@@ -33,7 +33,7 @@ std::vector<BodyPiece> body_pieces(const toolpath::Tool& tool, double cone_step_
   }
   constexpr double kSlack = 1e-12;
   for (std::size_t i = 0; i < out.size(); ++i) {
-    const double below = i == 0 ? ball_top_radius : out[i - 1].radius_mm;
+    const double below = i == 0 ? end_top_radius : out[i - 1].radius_mm;
     const double above = i + 1 < out.size() ? out[i + 1].radius_mm : 0.0;
     out[i].extend_below_mm = out[i].radius_mm > below + kSlack ? end_reach_mm : 0.0;
     out[i].extend_above_mm = out[i].radius_mm > above + kSlack ? end_reach_mm : 0.0;

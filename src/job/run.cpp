@@ -359,7 +359,7 @@ OperationSummary run_operation(const Job& job, const Operation& op, Checkers& ch
   s.worst_gouge_mm = found.worst_gouge ? found.worst_gouge->depth_mm : 0.0;
   s.min_body_clearance_mm = core::unbounded;
   for (const auto& c : checked.after.part_clearance) {
-    if (c.body != toolpath::ToolPart::Ball && c.body != toolpath::ToolPart::Flute) {
+    if (c.body != toolpath::ToolPart::End && c.body != toolpath::ToolPart::Flute) {
       s.min_body_clearance_mm = std::min(s.min_body_clearance_mm, c.min_clearance_mm);
     }
   }

@@ -341,7 +341,7 @@ Profile tool_profile(const toolpath::Tool& tool, const PreviewOptions& options) 
     p.holder.push_back(s.holder_index);
   };
   for (const toolpath::ToolSection& s : toolpath::envelope(tool)) {
-    if (s.part == toolpath::ToolPart::Ball) {
+    if (s.part == toolpath::ToolPart::End) {
       const double theta_end = std::acos(std::clamp(1.0 - s.z_end_mm / R, -1.0, 1.0));
       const int n = std::max(1, static_cast<int>(std::ceil(options.ball_intervals * theta_end / (kPi / 2) - 1e-9)));
       for (int k = 1; k <= n; ++k) {

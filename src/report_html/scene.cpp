@@ -67,7 +67,7 @@ DrawnPath drawn_path(const toolpath::Toolpath& path, const SceneOptions& options
 std::vector<double> tool_profile_mm(const toolpath::Tool& tool) {
   std::vector<double> rz = {0.0, 0.0};
   for (const toolpath::ToolSection& s : toolpath::envelope(tool)) {
-    if (s.part == toolpath::ToolPart::Ball) {
+    if (s.part == toolpath::ToolPart::End) {
       // The sphere of radius R about (0, R), sampled between the section's stations.
       constexpr int kSteps = 8;
       const double R = tool.radius_mm;

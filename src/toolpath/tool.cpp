@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "helicam/core/units.hpp"
@@ -15,12 +16,45 @@ const auto num = core::format_number;
 
 }  // namespace
 
+std::string shape_name(ToolShape shape) {
+  switch (shape) {
+    case ToolShape::Ball: return "ball";
+    case ToolShape::Flat: return "flat";
+    case ToolShape::Bull: return "bull";
+  }
+  return "ball";
+}
+
+double corner_radius_of(const Tool& t) {
+  switch (t.shape) {
+    case ToolShape::Ball: return t.radius_mm;
+    case ToolShape::Flat: return 0.0;
+    case ToolShape::Bull: return t.corner_radius_mm;
+  }
+  return t.radius_mm;
+}
+
+double end_depth_mm(const Tool& t, double e) {
+  const double r = corner_radius_of(t);
+  const double flat = t.radius_mm - r;
+  if (e <= flat) return r;
+  if (e > t.radius_mm) return -std::numeric_limits<double>::infinity();
+  const double u = e - flat;
+  return std::sqrt(std::max(0.0, r * r - u * u));
+}
+
 double taper_tangent_height_mm(const Tool& t) { return t.radius_mm * (1.0 + std::sin(t.taper_angle_rad)); }
 
 double cutting_radius_mm(const Tool& t, double z) {
   const double R = t.radius_mm;
-  if (z <= 0.0) return 0.0;
+  if (z < 0.0 || (z == 0.0 && t.shape != ToolShape::Flat)) return 0.0;
   const double zc = std::min(z, t.flute_length_mm);
+  if (t.shape != ToolShape::Ball) {
+    const double r = corner_radius_of(t);
+    if (zc >= r) return R;
+    const double dz = r - zc;
+    return R - r + std::sqrt(std::max(0.0, r * r - dz * dz));
+  }
   const double zt = taper_tangent_height_mm(t);
   if (zc <= zt) {
     const double dz = R - zc;
@@ -37,8 +71,9 @@ double overall_length_mm(const Tool& t) {
 
 std::vector<ToolSection> envelope(const Tool& t) {
   std::vector<ToolSection> out;
-  const double zt = std::min(taper_tangent_height_mm(t), t.flute_length_mm);
-  out.push_back({ToolPart::Ball, 0.0, zt, 0.0, cutting_radius_mm(t, zt), -1});
+  const double zt = t.shape == ToolShape::Ball ? std::min(taper_tangent_height_mm(t), t.flute_length_mm)
+                                               : std::min(corner_radius_of(t), t.flute_length_mm);
+  out.push_back({ToolPart::End, 0.0, zt, cutting_radius_mm(t, 0.0), cutting_radius_mm(t, zt), -1});
   if (t.flute_length_mm > zt) {
     out.push_back({ToolPart::Flute, zt, t.flute_length_mm, cutting_radius_mm(t, zt), cutting_radius_mm(t, t.flute_length_mm), -1});
   }
@@ -57,20 +92,48 @@ std::vector<ToolSection> envelope(const Tool& t) {
   return out;
 }
 
-std::vector<core::Diagnostic> validate(const Tool& t) {
+std::vector<core::Diagnostic> validate_end(const Tool& t) {
   std::vector<core::Diagnostic> out;
   const auto bad = [](double v) { return !std::isfinite(v); };
   if (bad(t.radius_mm) || t.radius_mm <= 0.0) {
-    out.push_back(problem("radius_mm", t.radius_mm, "the ball radius must be > 0 mm"));
+    out.push_back(problem("radius_mm", t.radius_mm, "the tool radius must be > 0 mm"));
     return out;  // everything else is measured against the radius
   }
+  if (t.shape == ToolShape::Bull) {
+    if (bad(t.corner_radius_mm) || t.corner_radius_mm <= 0.0 || t.corner_radius_mm >= t.radius_mm) {
+      out.push_back(problem("corner_radius_mm", t.corner_radius_mm,
+                            "a bull nose's corner radius must be > 0 and < radius_mm = " + num(t.radius_mm) +
+                                " (0: shape = \"flat\"; radius_mm: shape = \"ball\")"));
+    }
+  } else if (t.corner_radius_mm != 0.0) {
+    out.push_back(problem("corner_radius_mm", t.corner_radius_mm,
+                          "only a bull nose has a corner radius; a " + shape_name(t.shape) + " end's is " +
+                              (t.shape == ToolShape::Ball ? "its radius" : "0") + ": leave it out or set shape = \"bull\""));
+  }
+  return out;
+}
+
+std::vector<core::Diagnostic> validate(const Tool& t) {
+  std::vector<core::Diagnostic> out = validate_end(t);
+  if (!out.empty()) return out;  // everything else is measured against the end
+  const auto bad = [](double v) { return !std::isfinite(v); };
   if (bad(t.taper_angle_rad) || t.taper_angle_rad < 0.0 || t.taper_angle_rad > core::pi / 4) {
     out.push_back(problem("taper_angle_rad", t.taper_angle_rad,
                           "the taper half-angle must be in [0, pi/4] rad (0: cylindrical flutes)"));
+  } else if (t.shape != ToolShape::Ball && t.taper_angle_rad != 0.0) {
+    out.push_back(problem("taper_angle_rad", t.taper_angle_rad,
+                          "only a ball end mill can be tapered; a " + shape_name(t.shape) + " end has cylindrical flutes (0)"));
   }
-  if (bad(t.flute_length_mm) || t.flute_length_mm < t.radius_mm) {
+  if (t.shape == ToolShape::Flat) {
+    if (bad(t.flute_length_mm) || t.flute_length_mm <= 0.0) {
+      out.push_back(problem("flute_length_mm", t.flute_length_mm, "the flute length must be > 0 mm"));
+    }
+  } else if (bad(t.flute_length_mm) || t.flute_length_mm < corner_radius_of(t)) {
+    const bool ball = t.shape == ToolShape::Ball;
     out.push_back(problem("flute_length_mm", t.flute_length_mm,
-                          "the flutes must cover at least the ball: flute_length_mm >= radius_mm = " + num(t.radius_mm)));
+                          std::string("the flutes must cover at least the ") + (ball ? "ball" : "corner") +
+                              ": flute_length_mm >= " + (ball ? "radius_mm" : "corner_radius_mm") + " = " +
+                              num(corner_radius_of(t))));
   }
   if (bad(t.neck_length_mm) || t.neck_length_mm < 0.0) {
     out.push_back(problem("neck_length_mm", t.neck_length_mm, "the neck length must be >= 0 mm"));
@@ -81,7 +144,7 @@ std::vector<core::Diagnostic> validate(const Tool& t) {
   } else if (t.neck_length_mm > 0.0 && t.neck_radius_mm > top + 1e-12) {
     out.push_back(problem("neck_radius_mm", t.neck_radius_mm,
                           "the neck must not be wider than the cutting part at the flute top: neck_radius_mm <= " +
-                              num(top) + (t.taper_angle_rad == 0.0 ? " (the ball radius)" : " (the taper cone)")));
+                              num(top) + (t.taper_angle_rad == 0.0 ? " (the tool radius)" : " (the taper cone)")));
   }
   if (bad(t.shank_radius_mm) || t.shank_radius_mm <= 0.0) {
     out.push_back(problem("shank_radius_mm", t.shank_radius_mm, "the shank radius must be > 0 mm"));

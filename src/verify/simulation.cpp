@@ -22,6 +22,8 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 /// Heights and positions that agree to this are the same for the rotational symmetry of the cut [mm]: 1 pm,
 /// a thousandth of the 0.001 um the reports print.
 constexpr double kSymmetryTolerance_mm = 1e-9;
+/// A flat or bull end's axis may differ from +z by this much in x and y (unit vector) [-].
+constexpr double kVerticalAxisTolerance = 1e-9;
 
 void check(const SimulationOptions& o) {
   std::vector<core::Diagnostic> p;
@@ -200,6 +202,13 @@ namespace {
 void cut_cells(HeightField& f, const toolpath::Tool& tool, std::span<const ToolPosition> positions,
                const detail::CellRect& cells, const core::Execution& execution) {
   const double R = tool.radius_mm;
+  const double corner = toolpath::corner_radius_of(tool);
+  // The end's lowest point at squared horizontal distance e2 < R^2 from the axis, below the CL point: the sphere's
+  // formula for a ball (any axis: a sphere), the flat bottom and the corner for a flat or bull end (axis +z).
+  const bool ball = tool.shape == toolpath::ToolShape::Ball;
+  const auto end_below = [&](double e2) {
+    return ball ? std::sqrt(R * R - e2) : toolpath::end_depth_mm(tool, std::sqrt(e2));
+  };
   const int tiles_x = (f.nx + kTile - 1) / kTile;
   const int tiles_y = (f.ny + kTile - 1) / kTile;
   const int cell_tx0 = cells.ix0 / kTile, cell_tx1 = (cells.ix1 - 1) / kTile;
@@ -219,10 +228,10 @@ void cut_cells(HeightField& f, const toolpath::Tool& tool, std::span<const ToolP
   double stock_top = -std::numeric_limits<double>::infinity();
   for (const double m : tile_max) stock_top = std::max(stock_top, m);
   if (stock_top == -std::numeric_limits<double>::infinity()) return;  // no stock among the cells
-  // The tool's pieces above the ball (flute, neck, shank, holder), each with its largest radius.
+  // The tool's pieces above the end (flute, neck, shank, holder), each with its largest radius.
   std::vector<toolpath::ToolSection> sections;
   for (const toolpath::ToolSection& s : toolpath::envelope(tool)) {
-    if (s.part != toolpath::ToolPart::Ball && s.z_end_mm > s.z_begin_mm) sections.push_back(s);
+    if (s.part != toolpath::ToolPart::End && s.z_end_mm > s.z_begin_mm) sections.push_back(s);
   }
   const auto cell_index = [&](int ix, int iy) { return static_cast<std::size_t>(iy) * f.nx + ix; };
 
@@ -242,7 +251,7 @@ void cut_cells(HeightField& f, const toolpath::Tool& tool, std::span<const ToolP
         execution.add_done(kPositionsPerPoll);
       }
       const Eigen::Vector3d a = pos.axis.normalized();
-      const Eigen::Vector3d tip = pos.center_mm - R * a;
+      const Eigen::Vector3d tip = pos.center_mm - corner * a;
       pieces.clear();
       double reach = R;  // xy radius of everything that can cut at this position
       for (const toolpath::ToolSection& s : sections) {
@@ -274,7 +283,7 @@ void cut_cells(HeightField& f, const toolpath::Tool& tool, std::span<const ToolP
           const double dx = std::max({0.0, x_lo - cx, cx - (x_lo + kTile * f.cell_mm)});
           const double dy = std::max({0.0, y_lo - cy, cy - (y_lo + kTile * f.cell_mm)});
           const double d2 = dx * dx + dy * dy;
-          double low = d2 < R * R ? pos.center_mm.z() - std::sqrt(R * R - d2) : std::numeric_limits<double>::infinity();
+          double low = d2 < R * R ? pos.center_mm.z() - end_below(d2) : std::numeric_limits<double>::infinity();
           active.clear();
           for (const Piece& p : pieces) {
             const double over = lowest_over(p, x_lo, x_lo + kTile * f.cell_mm, y_lo, y_lo + kTile * f.cell_mm);
@@ -286,7 +295,7 @@ void cut_cells(HeightField& f, const toolpath::Tool& tool, std::span<const ToolP
           const int ix0 = std::max(cells.ix0, tx * kTile), ix1 = std::min(cells.ix1, (tx + 1) * kTile);
           const int iy0 = std::max(cells.iy0, ty * kTile), iy1 = std::min(cells.iy1, (ty + 1) * kTile);
           if (active.empty()) {
-            // Only the ball reaches below this tile's stock: per row, the cells of its disc (the index range widened
+            // Only the end reaches below this tile's stock: per row, the cells of its disc (the index range widened
             // by a cell against rounding; the same exact test and height as below decide), then the tile's new top.
             const double R2 = R * R;
             for (int iy = iy0; iy < iy1; ++iy) {
@@ -300,7 +309,7 @@ void cut_cells(HeightField& f, const toolpath::Tool& tool, std::span<const ToolP
               for (int ix = first; ix <= last; ++ix) {
                 const double x = f.x_of(ix);
                 const double e2 = (x - cx) * (x - cx) + dy2;
-                if (e2 < R2) row[ix] = std::min(row[ix], pos.center_mm.z() - std::sqrt(R2 - e2));
+                if (e2 < R2) row[ix] = std::min(row[ix], pos.center_mm.z() - end_below(e2));
               }
             }
             for (int iy = iy0; iy < iy1; ++iy) {
@@ -319,7 +328,7 @@ void cut_cells(HeightField& f, const toolpath::Tool& tool, std::span<const ToolP
               const double x = f.x_of(ix);
               const double y = f.y_of(iy);
               const double e2 = (x - cx) * (x - cx) + (y - cy) * (y - cy);
-              if (e2 < R * R) z = std::min(z, pos.center_mm.z() - std::sqrt(R * R - e2));
+              if (e2 < R * R) z = std::min(z, pos.center_mm.z() - end_below(e2));
               for (const Piece* p : active) {
                 if (p->z_low < z && !misses(*p, x, y)) z = std::min(z, lowest_on_piece(*p, x, y));
               }
@@ -338,6 +347,22 @@ void cut_cells(HeightField& f, const toolpath::Tool& tool, std::span<const ToolP
 CutStats cut(HeightField& f, const toolpath::Tool& tool, std::vector<ToolPosition> positions,
              const SimulationOptions& o, const core::Execution& execution) {
   check(o);
+  if (std::vector<core::Diagnostic> problems = toolpath::validate(tool); !problems.empty()) {
+    for (core::Diagnostic& d : problems) d.key = "tool." + d.key;
+    throw core::InvalidInput(std::move(problems));
+  }
+  if (tool.shape != toolpath::ToolShape::Ball) {
+    for (std::size_t i = 0; i < positions.size(); ++i) {
+      const Eigen::Vector3d a = positions[i].axis.normalized();
+      if (!(std::abs(a.x()) <= kVerticalAxisTolerance && std::abs(a.y()) <= kVerticalAxisTolerance && a.z() > 0.0)) {
+        throw core::InvalidInput({core::problem(
+            "tool.shape", static_cast<double>(i),
+            fmt::format("a {} end is simulated with its axis along the part axis (+z); position {} has the axis ({}, {}, "
+                        "{}): use a ball end mill for tilted tool axes",
+                        toolpath::shape_name(tool.shape), i, a.x(), a.y(), a.z()))});
+      }
+    }
+  }
   CutStats stats;
   stats.other_positions = positions.size();
   if (f.nx <= 0 || f.ny <= 0) return stats;

@@ -50,10 +50,12 @@ TEST(BallIndex, DroppedBallsClearTheMeshByItsDeviationAndDeeperOnesDoNot) {
   const auto& g = d2_gear();
   const BallIndex index(g.mesh.mesh);
   const double R = 0.5;
+  toolpath::Tool ball;
+  ball.radius_mm = R;
   const double tol = 2.0 * g.checker->mesh_deviation_mm();
   for (int i = 0; i < 400; ++i) {
     const double a = 0.0037 * i;
-    const auto c = toolpath::drop_ball(g.part, 37.0 * std::cos(a), 37.0 * std::sin(a), R);
+    const auto c = toolpath::drop_cutter(g.part, 37.0 * std::cos(a), 37.0 * std::sin(a), ball);
     ASSERT_TRUE(c.has_value());
     EXPECT_FALSE(index.ball_meets_mesh(c->center_mm, R - tol)) << i;
     // 2 tol deeper along the contact normal: the mesh, within tol / 2 of the face, is nearer than R - tol.

@@ -57,7 +57,7 @@ TEST(CheckToolpath, APosePushedFiveMicronsIntoAFlankIsCaughtWithItsDepth) {
   ASSERT_EQ(r.events.size(), 1u);
   const GougeEvent& e = r.events[0];
   EXPECT_EQ(e.kind, EventKind::Gouge);
-  EXPECT_EQ(e.body, ToolPart::Ball);
+  EXPECT_EQ(e.body, ToolPart::End);
   EXPECT_EQ(e.pose, 0u);
   EXPECT_FALSE(e.on_move);
   EXPECT_NEAR(e.depth_mm, 5e-3, 1e-4);
@@ -68,7 +68,7 @@ TEST(CheckToolpath, APosePushedFiveMicronsIntoAFlankIsCaughtWithItsDepth) {
   ASSERT_TRUE(r.worst_gouge.has_value());
   EXPECT_NEAR(r.worst_gouge->depth_mm, 5e-3, 1e-9);
   EXPECT_FALSE(r.clean());
-  EXPECT_NE(describe(e).find("ball at pose 0"), std::string::npos);
+  EXPECT_NE(describe(e).find("tool end at pose 0"), std::string::npos);
 }
 
 TEST(CheckToolpath, APoseClearingByOneMicronPassesAndSoDoesAnExactContact) {
@@ -79,7 +79,7 @@ TEST(CheckToolpath, APoseClearingByOneMicronPassesAndSoDoesAnExactContact) {
     const GougeReport r = check_toolpath(*g.checker, path, ball_tool(), ball_only());
     EXPECT_TRUE(r.clean()) << "extra " << extra << ": " << (r.worst() ? describe(*r.worst()) : "");
     ASSERT_EQ(r.part_clearance.size(), 1u);
-    EXPECT_EQ(r.part_clearance[0].body, ToolPart::Ball);
+    EXPECT_EQ(r.part_clearance[0].body, ToolPart::End);
     EXPECT_TRUE(r.part_clearance[0].measured);
     EXPECT_NEAR(r.part_clearance[0].min_clearance_mm, extra, 1e-9);
   }
@@ -159,8 +159,13 @@ TEST(CheckToolpath, AnExactScrewAlongAFlankHelixIsClean) {
 TEST(CheckToolpath, SampleSpacingFollowsTheMissBound) {
   CheckOptions o;
   const double R = 0.3, t = o.gouge_tolerance_mm, m = o.motion_miss_mm;
-  const double s = ball_sample_spacing_mm(R, o);
+  toolpath::Tool ball;
+  ball.radius_mm = R;
+  const double s = end_sample_spacing_mm(ball, o);
   EXPECT_NEAR(s, 2.0 * std::sqrt(m * (2.0 * (R - t) - m)), 1e-15);
+  toolpath::Tool flat = ball;
+  flat.shape = toolpath::ToolShape::Flat;
+  EXPECT_EQ(end_sample_spacing_mm(flat, o), 2.0 * m);  // every point of the end, to first order
   // A ball whose centre is s/2 from the deepest point of a flat-bottomed dip of depth t + m just reaches t.
   const double d_star = R - t - m;
   EXPECT_NEAR(std::sqrt(d_star * d_star + 0.25 * s * s), R - t, 1e-12);

@@ -62,7 +62,7 @@ TEST(ToolPreview, SurfaceOfRevolutionAtThePoses) {
     const Eigen::Vector3d a = point(data, ids->GetId(0)), b = point(data, ids->GetId(1)), d = point(data, ids->GetId(2));
     const Eigen::Vector3d& centre = t.poses[p].center_mm;
     volume[p == 2 ? 0 : 1] += (a - centre).dot((b - centre).cross(d - centre)) / 6.0;
-    if (k == static_cast<int>(toolpath::ToolPart::Ball)) {
+    if (k == static_cast<int>(toolpath::ToolPart::End)) {
       for (const Eigen::Vector3d& x : {a, b, d}) EXPECT_NEAR((x - centre).norm(), tool.radius_mm, 1e-9);
     }
   }

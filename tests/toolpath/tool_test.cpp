@@ -52,7 +52,7 @@ TEST(Tool, TaperedBallAllowsAWiderNeck) {
   EXPECT_NEAR(cutting_radius_mm(t, 4.0), 0.3 * std::cos(0.1) + (4.0 - zt) * std::tan(0.1), 1e-12);
   const std::vector<ToolSection> env = envelope(t);
   ASSERT_GE(env.size(), 5u);
-  EXPECT_EQ(env.front().part, ToolPart::Ball);
+  EXPECT_EQ(env.front().part, ToolPart::End);
   EXPECT_NEAR(env.back().z_end_mm, overall_length_mm(t), 1e-12);
 }
 

@@ -217,7 +217,7 @@ TEST(Simulation, ATiltedToolCutsWithItsBallAndEveryCylinderAboveIt) {
         if (e2 < R * R) ball_only = std::min(ball_only, q.center_mm.z() - std::sqrt(R * R - e2));
         const Eigen::Vector3d tip = q.center_mm - R * q.axis;
         for (const toolpath::ToolSection& sec : toolpath::envelope(tool)) {
-          if (sec.part == toolpath::ToolPart::Ball || !(sec.z_end_mm > sec.z_begin_mm)) continue;
+          if (sec.part == toolpath::ToolPart::End || !(sec.z_end_mm > sec.z_begin_mm)) continue;
           expected = std::min(expected, lowest_in_cylinder(tip + sec.z_begin_mm * q.axis, q.axis,
                                                            sec.z_end_mm - sec.z_begin_mm,
                                                            std::max(sec.r_begin_mm, sec.r_end_mm), x, y));

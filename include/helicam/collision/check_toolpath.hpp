@@ -12,6 +12,14 @@
 /// The depth reported for a motion is never more than the true one and short of it by at most
 /// sqrt(d*^2 + s^2/4) - d* (= m where the dip just reaches t, about m (R - t) / d* for deeper dips). The
 /// bound needs the centre to stay outside the material (depth < R); deeper, the gouge is still reported.
+/// Flat and bull ends (axis +z at every pose: 4-axis). The part is its upper faces over a solid body, so the
+/// lowest CL height at which the end and the cylinder of radius R above it hold no material is the drop of the
+/// tool there (toolpath::drop_cutter, exact on the helicoids); a pose below it by more than gouge_tolerance_mm is a
+/// gouge of that depth, measured along the axis (at least the depth normal to the face; equal where the face is
+/// normal to the axis). The end lies within the sphere of radius R about the CL point, which keeps the obstacle
+/// clearance. Along a move every point of the end moves at most s = 2 m between samples; the depth of the deepest
+/// point of the end inside the material changes by at most s / 2 between a sample and its neighbours, so every
+/// motion whose end comes deeper than t + m into the material has a sample deeper than t.
 /// Bodies along a move. Samples are also close enough that no body point moves more than
 /// 2 body_motion_miss_mm between them; distances are 1-Lipschitz, so a body clearance between samples is
 /// at most body_motion_miss_mm smaller than the smaller one of its neighbouring samples.
@@ -68,20 +76,22 @@ struct PositionCheck {
 };
 
 /// Checks the tool at one pose: ball gouge from the exact distance of its centre (a ball touching its
-/// contact point at exactly R is clear), flute with the gouge tolerance, neck/shank/holder with the
-/// clearance. Throws core::InvalidInput for bad options or tool (keys prefixed "tool.").
+/// contact point at exactly R is clear), a flat or bull end and its flutes by the drop, a ball's flute with the gouge
+/// tolerance, neck/shank/holder with the clearance. Throws core::InvalidInput for bad options or tool (keys prefixed
+/// "tool."), and for a flat or bull end whose axis is not +z ("tool.shape").
 PositionCheck check_pose(const GougeChecker& checker, const toolpath::Pose& pose, const toolpath::Tool& tool,
                          const CheckOptions& options = {});
 
 /// Checks every pose and the motion between consecutive poses (see the file comment for the spacing).
-/// Throws core::InvalidInput for bad options, an invalid tool (keys "tool.<field>") or a path planned for a
-/// different ball radius ("tool.radius_mm"). Gouges and collisions are events in the report, never exceptions.
+/// Throws core::InvalidInput for bad options, an invalid tool (keys "tool.<field>"), a path planned for a
+/// different tool radius ("tool.radius_mm") or a flat or bull end at a pose whose axis is not +z ("tool.shape"). Gouges and collisions are events in the report, never exceptions.
 /// Runs on execution.threads (the report is the same whatever the count), counts the poses and moves checked in
 /// execution.work and throws core::Cancelled within a fraction of a second of execution.stop being set.
 GougeReport check_toolpath(const GougeChecker& checker, const toolpath::Toolpath& path, const toolpath::Tool& tool,
                            const CheckOptions& options = {}, const core::Execution& execution = {});
 
-/// Ball-centre spacing of the motion samples for ball radius R (formula in the file comment) [mm].
-double ball_sample_spacing_mm(double ball_radius_mm, const CheckOptions& options);
+/// Spacing of the motion samples of the tool's end (file comment): of a ball's centre, 2 sqrt(m (2 (R - t) - m));
+/// of every point of a flat or bull end, 2 m [mm].
+double end_sample_spacing_mm(const toolpath::Tool& tool, const CheckOptions& options);
 
 }  // namespace helicam::collision

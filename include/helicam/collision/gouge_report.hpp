@@ -27,7 +27,7 @@ struct GougeEvent {
   std::size_t pose = 0;          ///< the pose; for motion events the move's start pose (= the move index)
   bool on_move = false;          ///< the event lies on the motion from `pose` to `pose + 1`
   double move_parameter = 0.0;   ///< where on that move, in (0, 1) (fraction of its samples) [-]
-  toolpath::ToolPart body = toolpath::ToolPart::Ball;  ///< the body that hits
+  toolpath::ToolPart body = toolpath::ToolPart::End;  ///< the body that hits
   int holder_index = -1;         ///< the holder piece for body Holder, else -1
   std::string obstacle;          ///< label of the obstacle hit; empty when the part is hit
   mesh::FaceRef face;            ///< the exact part face hit (part events)
@@ -42,7 +42,7 @@ struct GougeEvent {
 
 /// The smallest clearance a body kept over the path: distance - radius [mm], the ball's exact.
 struct BodyClearance {
-  toolpath::ToolPart body = toolpath::ToolPart::Ball;
+  toolpath::ToolPart body = toolpath::ToolPart::End;
   bool measured = false;           ///< some place came within the report range; else min_clearance_mm is a lower bound
   double min_clearance_mm = core::unbounded;  ///< [mm]; < 0: the body is inside the part
   std::size_t pose = 0;            ///< where (pose, or move start when on_move)
@@ -60,7 +60,7 @@ struct GougeReport {
   std::size_t motion_samples_checked = 0;  ///< intermediate positions checked on the moves (by symmetry included)
   std::size_t poses_by_symmetry = 0;       ///< of poses_checked, proved by a checked pose turned by whole periods
   std::size_t moves_by_symmetry = 0;       ///< moves proved by a checked move turned by whole periods
-  double ball_sample_spacing_mm = 0.0;     ///< largest ball-centre step between motion samples [mm]
+  double ball_sample_spacing_mm = 0.0;     ///< largest step of the end between motion samples (end_sample_spacing_mm) [mm]
   double body_sample_step_mm = 0.0;        ///< largest displacement of any body point between motion samples [mm]
 
   bool clean() const { return events.empty(); }
@@ -70,7 +70,7 @@ struct GougeReport {
   std::size_t collision_count() const;
 };
 
-/// "ball", "flute", "neck", "shank", "holder".
+/// "end" (the ball, or the flat or bull end), "flute", "neck", "shank", "holder".
 std::string body_name(toolpath::ToolPart part);
 /// "flank 3", "inner cylinder", ...
 std::string face_name(const mesh::FaceRef& face);

@@ -18,7 +18,7 @@
 
 namespace helicam::collision {
 
-/// One axial piece of the tool above the ball.
+/// One axial piece of the tool above its end.
 struct BodyPiece {
   toolpath::ToolPart part = toolpath::ToolPart::Flute;  ///< flute, neck, shank or holder
   int holder_index = -1;       ///< index in Tool::holder for holder pieces, else -1
@@ -30,14 +30,16 @@ struct BodyPiece {
   double extend_above_mm = 0.0;  ///< window extension above z_end [mm] (the piece above is narrower, or none)
 };
 
-/// The pieces above the ball, tip first. Zero-length sections are skipped. A cone section whose radius
+/// The pieces above the end, tip first. Zero-length sections are skipped. A cone section whose radius
 /// changes by more than cone_step_mm is split into ceil(|dr| / cone_step_mm) equal pieces. The flute of
-/// a cylindrical ball mill starts at the ball's equator (station R).
+/// a cylindrical ball mill starts at the ball's equator (station R), a bull nose's at its corner's top (station r),
+/// a flat end mill's at the tip.
 std::vector<BodyPiece> body_pieces(const toolpath::Tool& tool, double cone_step_mm, double end_reach_mm);
 
-/// End points of a piece's axis segment for a pose: centre + (z - R) axis [mm].
-inline Eigen::Vector3d piece_point(const toolpath::Pose& pose, double ball_radius_mm, double z_from_tip_mm) {
-  return pose.center_mm + (z_from_tip_mm - ball_radius_mm) * pose.axis;
+/// End points of a piece's axis segment for a pose: CL point + (z - r) axis, r the corner radius (the CL point's
+/// height above the tip: toolpath::corner_radius_of) [mm].
+inline Eigen::Vector3d piece_point(const toolpath::Pose& pose, double corner_radius_mm, double z_from_tip_mm) {
+  return pose.center_mm + (z_from_tip_mm - corner_radius_mm) * pose.axis;
 }
 
 }  // namespace helicam::collision

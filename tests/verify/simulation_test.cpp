@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <limits>
@@ -11,6 +12,7 @@
 #include "../support/designs.hpp"
 #include "helicam/core/error.hpp"
 #include "helicam/core/units.hpp"
+#include "helicam/toolpath/drop_cutter.hpp"
 #include "helicam/toolpath/plan.hpp"
 #include "helicam/toolpath/tool.hpp"
 #include "helicam/verify/positions.hpp"
@@ -229,6 +231,104 @@ TEST(Simulation, ATiltedToolCutsWithItsBallAndEveryCylinderAboveIt) {
     }
   }
   EXPECT_GT(by_body, 1000u);  // the cylinders cut where the ball does not reach: the test sees them
+}
+
+toolpath::Tool end_mill(toolpath::ToolShape shape, double R, double r = 0.0) {
+  toolpath::Tool t = ball(R);
+  t.shape = shape;
+  t.corner_radius_mm = r;
+  return t;
+}
+
+/// The lowest point of a vertical flat or bull end (radius R, corner r, CL height cz) above a point at horizontal
+/// distance e from its axis, from the definition: the flat bottom r below the CL point, then the corner's quarter
+/// circle about the point R - r out and level with the CL point; +inf beyond R.
+double end_bottom(double cz, double R, double r, double e) {
+  if (e >= R) return std::numeric_limits<double>::infinity();
+  if (e <= R - r) return cz - r;
+  return cz - std::sqrt(r * r - (e - (R - r)) * (e - (R - r)));
+}
+
+/// CL points of `tool` on the cam at radius rho from phi0 to phi1, dropped on the design and lowered by depth_mm.
+std::vector<ToolPosition> dropped_ring(const surface::PartFaces& cam, const toolpath::Tool& tool, double rho,
+                                       double phi0, double phi1, double step, double depth_mm) {
+  std::vector<ToolPosition> out;
+  const int n = std::max(1, static_cast<int>(std::ceil((phi1 - phi0) * rho / step)));
+  for (int k = 0; k <= n; ++k) {
+    const double phi = phi0 + (phi1 - phi0) * k / n;
+    const auto c = toolpath::drop_cutter(cam, rho * std::cos(phi), rho * std::sin(phi), tool);
+    EXPECT_TRUE(c.has_value());
+    out.push_back({c->center_mm - Eigen::Vector3d(0.0, 0.0, depth_mm), Eigen::Vector3d::UnitZ()});
+  }
+  return out;
+}
+
+TEST(Simulation, FlatAndBullEndsCutTheirBottomAndCornerAndNothingElse) {
+  for (const toolpath::Tool& tool : {end_mill(toolpath::ToolShape::Flat, 1.0), end_mill(toolpath::ToolShape::Bull, 1.0, 0.3)}) {
+    CamWindow w;
+    HeightField& stock = w.stock;
+    const HeightField& before = w.before;
+    // Two positions plunged 30 um below their drop, off the cell centres.
+    std::vector<ToolPosition> p = dropped_ring(w.cam, tool, 35.0031, 0.55, 0.55, 1.0, 0.03);
+    const std::vector<ToolPosition> q = dropped_ring(w.cam, tool, 34.2, 0.62, 0.62, 1.0, 0.03);
+    p.insert(p.end(), q.begin(), q.end());
+    cut(stock, tool, p, w.o);
+    std::size_t changed = 0, on_corner = 0;
+    for (int iy = 0; iy < stock.ny; ++iy) {
+      for (int ix = 0; ix < stock.nx; ++ix) {
+        const std::size_t i = static_cast<std::size_t>(iy) * stock.nx + ix;
+        if (std::isnan(before.z_mm[i])) {
+          ASSERT_TRUE(std::isnan(stock.z_mm[i]));
+          continue;
+        }
+        double expected = before.z_mm[i];
+        for (const ToolPosition& t : p) {
+          const double e = std::hypot(stock.x_of(ix) - t.center_mm.x(), stock.y_of(iy) - t.center_mm.y());
+          const double z = end_bottom(t.center_mm.z(), tool.radius_mm, toolpath::corner_radius_of(tool), e);
+          if (z < expected) {
+            expected = z;
+            on_corner += e > tool.radius_mm - toolpath::corner_radius_of(tool) ? 1 : 0;
+          }
+        }
+        ASSERT_NEAR(stock.z_mm[i], expected, 1e-12) << toolpath::shape_name(tool.shape) << " " << ix << " " << iy;
+        if (stock.z_mm[i] != before.z_mm[i]) ++changed;
+      }
+    }
+    EXPECT_GT(changed, 2000u) << toolpath::shape_name(tool.shape);
+    if (tool.shape == toolpath::ToolShape::Bull) {
+      EXPECT_GT(on_corner, 500u);  // the corner cuts: the test sees it
+    }
+  }
+}
+
+TEST(Simulation, AFlatOrBullEndFiveMicronsBelowItsDropIsAGougeAndAtItsDropNone) {
+  for (const toolpath::Tool& tool : {end_mill(toolpath::ToolShape::Flat, 1.0), end_mill(toolpath::ToolShape::Bull, 1.0, 0.3)}) {
+    CamWindow w;
+    std::vector<ToolPosition> p = dropped_ring(w.cam, tool, 35.0, 0.5, 0.6, 0.01, 0.0);
+    HeightField nominal = w.stock;
+    cut(nominal, tool, p, w.o);
+    EXPECT_LT(deviation(nominal, w.cam, w.o).max_gouge_mm, 1e-9) << toolpath::shape_name(tool.shape);
+    const std::vector<ToolPosition> deep = dropped_ring(w.cam, tool, 35.0, 0.54, 0.56, 0.01, 0.005);
+    p.insert(p.end(), deep.begin(), deep.end());
+    cut(w.stock, tool, p, w.o);
+    const DeviationReport r = deviation(w.stock, w.cam, w.o);
+    // 5 um along the axis below a flank whose normal is 4.5 deg off it; the deepest cell is within a cell's rise.
+    const double n_z = 35.0 / std::hypot(35.0, w.cam.flanks[0].surface.pitch_mm_per_rad);
+    EXPECT_NEAR(r.max_gouge_mm, 0.005 * n_z, 0.001) << toolpath::shape_name(tool.shape);
+    const double phi = std::atan2(r.worst_gouge_xy.y(), r.worst_gouge_xy.x());
+    EXPECT_GT(phi, 0.5) << toolpath::shape_name(tool.shape);
+    EXPECT_LT(phi, 0.6) << toolpath::shape_name(tool.shape);
+  }
+}
+
+TEST(Simulation, ATiltedFlatOrBullEndIsRefused) {
+  CamWindow w;
+  const toolpath::Tool flat = end_mill(toolpath::ToolShape::Flat, 1.0);
+  std::vector<ToolPosition> p = dropped_ring(w.cam, flat, 35.0, 0.5, 0.5, 1.0, 0.0);
+  p.push_back(p.back());
+  p.back().axis = Eigen::Vector3d(0.0, 0.2, 1.0);
+  EXPECT_THROW(cut(w.stock, flat, p, w.o), core::InvalidInput);
+  EXPECT_NO_THROW(cut(w.stock, ball(1.0), p, w.o));  // a ball may tilt
 }
 
 TEST(Simulation, TheStockIsTheDesignRaisedByTheAllowanceAndNothingOutsideTheFace) {

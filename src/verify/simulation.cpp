@@ -154,7 +154,10 @@ std::optional<CellDesign> design_at(const surface::PartFaces& part, const Eigen:
   return design_of_face(part, xy_mm);
 }
 
-HeightField make_stock(const surface::PartFaces& part, const SimulationOptions& o, const core::Execution& execution) {
+namespace {
+
+/// The grid of make_stock with every cell NaN.
+HeightField face_grid(const surface::PartFaces& part, const SimulationOptions& o) {
   check(o);
   check_face(part);
   HeightField f;
@@ -181,12 +184,41 @@ HeightField make_stock(const surface::PartFaces& part, const SimulationOptions& 
   f.y0_mm = box.y_min_mm;
   if (!o.region) f.axis_cell = static_cast<int>(half);
   f.z_mm.assign(static_cast<std::size_t>(f.nx) * f.ny, kNaN);
+  return f;
+}
+
+/// Sets every cell of the part's face to height(cell centre, design there), on the threads.
+template <class Height>
+void fill_face(HeightField& f, const surface::PartFaces& part, const core::Execution& execution, Height&& height) {
   core::parallel_for(static_cast<std::size_t>(f.ny), execution, [&](std::size_t iy) {
     for (int ix = 0; ix < f.nx; ++ix) {
-      if (const std::optional<CellDesign> d = design_of_face(part, f.center_of(ix, static_cast<int>(iy)))) {
-        f.z_mm[iy * static_cast<std::size_t>(f.nx) + static_cast<std::size_t>(ix)] = d->z_mm + o.stock_allowance_mm;
+      const Eigen::Vector2d c = f.center_of(ix, static_cast<int>(iy));
+      if (const std::optional<CellDesign> d = design_of_face(part, c)) {
+        f.z_mm[iy * static_cast<std::size_t>(f.nx) + static_cast<std::size_t>(ix)] = height(c, *d);
       }
     }
+  });
+}
+
+}  // namespace
+
+HeightField make_stock(const surface::PartFaces& part, const SimulationOptions& o, const core::Execution& execution) {
+  HeightField f = face_grid(part, o);
+  fill_face(f, part, execution, [&](const Eigen::Vector2d&, const CellDesign& d) { return d.z_mm + o.stock_allowance_mm; });
+  return f;
+}
+
+HeightField make_blank(const surface::PartFaces& part, const surface::Stock& stock, const SimulationOptions& o,
+                       const core::Execution& execution) {
+  if (std::vector<core::Diagnostic> problems = surface::check_stock(stock, part); !problems.empty()) {
+    for (core::Diagnostic& d : problems) d.key = "stock." + d.key;
+    throw core::InvalidInput(std::move(problems));
+  }
+  HeightField f = face_grid(part, o);
+  fill_face(f, part, execution, [&](const Eigen::Vector2d& c, const CellDesign& d) {
+    if (stock.kind == surface::StockKind::Annulus) return stock.z_max_mm;
+    const std::optional<surface::StockColumn> column = surface::offset_column(part, stock.allowance_mm, c.x(), c.y());
+    return column ? column->z_high_mm : d.z_mm + stock.allowance_mm;  // every face cell has one: the fallback is never taken
   });
   return f;
 }

@@ -14,6 +14,7 @@
 
 #include "helicam/core/execution.hpp"
 #include "helicam/surface/part_faces.hpp"
+#include "helicam/surface/stock.hpp"
 #include "helicam/toolpath/tool.hpp"
 
 namespace helicam::verify {
@@ -75,6 +76,13 @@ std::optional<CellDesign> design_at(const surface::PartFaces& part, const Eigen:
 /// Builds the stock of a part's face: design height plus the allowance on every cell of the annulus, on
 /// execution.threads; throws core::Cancelled when execution.stop is set.
 HeightField make_stock(const surface::PartFaces& part, const SimulationOptions& options = {},
+                       const core::Execution& execution = {});
+
+/// The blank of a part's face on make_stock's grid: every cell of the face at the top of `stock` there (an annulus'
+/// top; an offset stock's column top, surface::offset_column). The model holds the face's cells only, as make_stock's
+/// (a blank wider than the face is material this model does not see). Throws core::InvalidInput for a stock that
+/// does not hold the part (keys "stock.<field>") and as make_stock.
+HeightField make_blank(const surface::PartFaces& part, const surface::Stock& stock, const SimulationOptions& options = {},
                        const core::Execution& execution = {});
 
 /// What cut did: the symmetry it used (the proof's assumption, checked on the stock and the positions).

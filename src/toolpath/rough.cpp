@@ -1,0 +1,286 @@
+#include "helicam/toolpath/rough.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+#include "helicam/core/parallel.hpp"
+#include "helicam/core/units.hpp"
+#include "helicam/toolpath/drop_cutter.hpp"
+
+namespace helicam::toolpath {
+
+namespace {
+
+using core::problem;
+
+/// Consecutive screw pieces whose pitches agree to this are one move [mm/rad].
+constexpr double kSamePitch = 1e-9;
+/// Halvings of a piece before it is accepted whatever its error (2 pi / 2^30 rad: far below any tolerance).
+constexpr int kMaxHalvings = 30;
+
+/// C(theta) of one revolution (file comment of the header): the ring at CL radius rho whose floor puts the tip at
+/// f0 at theta0 and descends linearly to f1 at theta0 + 2 pi (f0 = f1 but on a ramp).
+struct Revolution {
+  const surface::PartFaces* part = nullptr;
+  const Tool* grown = nullptr;
+  double rho = 0.0;
+  double corner = 0.0;  ///< the real tool's corner radius: the CL point's height above the tip [mm]
+  double theta0 = 0.0;
+  double f0 = 0.0, f1 = 0.0;
+
+  struct Sample {
+    double theta = 0.0;
+    double z = 0.0;                       ///< C(theta) [mm]
+    std::optional<DropContact> contact;   ///< where the target decides: the grown tool's contact on the design
+  };
+
+  Sample at(double theta) const {
+    Sample s;
+    s.theta = theta;
+    const double floor_cl = f0 + (f1 - f0) * (theta - theta0) / core::two_pi + corner;
+    s.z = floor_cl;
+    if (std::optional<DropContact> c = drop_cutter(*part, rho * std::cos(theta), rho * std::sin(theta), *grown);
+        c && c->center_mm.z() > floor_cl) {
+      s.z = c->center_mm.z();
+      s.contact = c;
+    }
+    return s;
+  }
+};
+
+/// Height of the screw from a to b at theta (linear in theta at constant radius).
+double on_chord(const Revolution::Sample& a, const Revolution::Sample& b, double theta) {
+  return a.z + (b.z - a.z) * (theta - a.theta) / (b.theta - a.theta);
+}
+
+/// Appends the samples after `a` up to and including `b` that make every piece within tol of C at its mid and
+/// quarter points (the caller passes half its chord tolerance: C's pieces are lines or concave, their chords'
+/// largest error lies between those points).
+void refine(const Revolution& rev, const Revolution::Sample& a, const Revolution::Sample& b, double tol, int depth,
+            std::vector<Revolution::Sample>& out) {
+  const double h = b.theta - a.theta;
+  const Revolution::Sample m = rev.at(a.theta + 0.5 * h);
+  bool fine = depth >= kMaxHalvings || std::abs(m.z - on_chord(a, b, m.theta)) <= tol;
+  if (fine && depth < kMaxHalvings) {
+    for (const double q : {0.25, 0.75}) {
+      const Revolution::Sample s = rev.at(a.theta + q * h);
+      if (std::abs(s.z - on_chord(a, b, s.theta)) > tol) {
+        fine = false;
+        break;
+      }
+    }
+  }
+  if (fine) {
+    out.push_back(b);
+    return;
+  }
+  refine(rev, a, m, tol, depth + 1, out);
+  refine(rev, m, b, tol, depth + 1, out);
+}
+
+/// The poses and screw moves of one revolution, the first pose included.
+struct RevolutionPath {
+  std::vector<Pose> poses;
+  std::vector<Move> moves;
+};
+
+RevolutionPath plan_revolution(const Revolution& rev, double tol) {
+  // Every feature of C is at least the grown tool's footprint wide (it is a maximum over that footprint), so
+  // samples half a footprint radius apart see them all; refine() then resolves them.
+  const double reach = std::min(0.5 * rev.grown->radius_mm / rev.rho, 0.1);
+  const int n0 = std::max(16, static_cast<int>(std::ceil(core::two_pi / reach)));
+  std::vector<Revolution::Sample> samples{rev.at(rev.theta0)};
+  for (int k = 1; k <= n0; ++k) {
+    const Revolution::Sample b = rev.at(rev.theta0 + core::two_pi * k / n0);
+    const Revolution::Sample a = samples.back();
+    refine(rev, a, b, 0.5 * tol, 0, samples);
+  }
+  // Merge pieces of one pitch.
+  std::vector<Revolution::Sample> kept{samples.front()};
+  for (std::size_t i = 1; i < samples.size(); ++i) {
+    if (kept.size() >= 2) {
+      const Revolution::Sample& p = kept[kept.size() - 2];
+      const Revolution::Sample& q = kept.back();
+      const double pitch_pq = (q.z - p.z) / (q.theta - p.theta);
+      const double pitch_qs = (samples[i].z - q.z) / (samples[i].theta - q.theta);
+      if (std::abs(pitch_pq - pitch_qs) <= kSamePitch) kept.pop_back();
+    }
+    kept.push_back(samples[i]);
+  }
+  RevolutionPath out;
+  for (std::size_t i = 0; i < kept.size(); ++i) {
+    const Revolution::Sample& s = kept[i];
+    Pose p;
+    p.center_mm = {rev.rho * std::cos(s.theta), rev.rho * std::sin(s.theta), s.z};
+    p.axis = Eigen::Vector3d::UnitZ();
+    if (s.contact) {
+      p.contact_mm = s.contact->contact_mm;
+      p.flank = s.contact->flank;
+      p.r_mm = s.contact->r_mm;
+      p.phi_rad = s.contact->phi_rad;
+    } else {
+      p.contact_mm = p.center_mm - rev.corner * p.axis;
+      p.flags |= kFlagNoContact;
+    }
+    out.poses.push_back(p);
+    if (i > 0) {
+      const double du = s.theta - kept[i - 1].theta;
+      out.moves.push_back(ScrewMove{du, (s.z - kept[i - 1].z) / du});
+    }
+  }
+  return out;
+}
+
+/// The design's lowest point [mm]: the least end height of its upward flanks.
+double design_low_mm(const surface::PartFaces& part) {
+  double low = core::unbounded;
+  for (const surface::Flank& f : part.flanks) {
+    if (f.surface.outward != 1) continue;
+    low = std::min({low, f.surface.z_at(f.surface.domain.phi_min_rad), f.surface.z_at(f.surface.domain.phi_max_rad)});
+  }
+  return low;
+}
+
+}  // namespace
+
+std::vector<core::Diagnostic> validate(const RoughOptions& o) {
+  std::vector<core::Diagnostic> out;
+  const auto finite = [](double v) { return std::isfinite(v); };
+  if (!finite(o.stepdown_mm) || !(o.stepdown_mm > 0.0)) out.push_back(problem("stepdown_mm", o.stepdown_mm, "must be > 0 mm"));
+  if (!finite(o.stepover_mm) || !(o.stepover_mm >= 0.0)) {
+    out.push_back(problem("stepover_mm", o.stepover_mm, "must be >= 0 mm (0: stepover_fraction of the tool diameter)"));
+  }
+  if (!finite(o.stepover_fraction) || !(o.stepover_fraction > 0.0 && o.stepover_fraction <= 1.0)) {
+    out.push_back(problem("stepover_fraction", o.stepover_fraction, "must be in (0, 1] (of the tool diameter)"));
+  }
+  if (!finite(o.stock_to_leave_mm) || !(o.stock_to_leave_mm >= 0.0)) {
+    out.push_back(problem("stock_to_leave_mm", o.stock_to_leave_mm, "must be >= 0 mm"));
+  }
+  if (!finite(o.chord_tolerance_mm) || !(o.chord_tolerance_mm > 0.0)) {
+    out.push_back(problem("chord_tolerance_mm", o.chord_tolerance_mm, "must be > 0 mm"));
+  }
+  if (!finite(o.entry_clearance_mm) || !(o.entry_clearance_mm > 0.0)) {
+    out.push_back(problem("entry_clearance_mm", o.entry_clearance_mm, "must be > 0 mm"));
+  }
+  return out;
+}
+
+Tool grown_tool(const Tool& tool, double s) {
+  Tool g = tool;
+  g.radius_mm = tool.radius_mm + s;
+  if (tool.shape == ToolShape::Ball) return g;
+  g.corner_radius_mm = corner_radius_of(tool) + s;
+  g.shape = g.corner_radius_mm > 0.0 ? ToolShape::Bull : ToolShape::Flat;
+  return g;
+}
+
+RoughPlan plan_rough(const surface::PartFaces& part, const surface::Stock& stock, const Tool& tool,
+                     const RoughOptions& o, const core::Execution& execution) {
+  std::vector<core::Diagnostic> problems;
+  for (core::Diagnostic d : validate(o)) {
+    d.key = "rough." + d.key;
+    problems.push_back(std::move(d));
+  }
+  for (core::Diagnostic d : validate(tool)) {
+    d.key = "tool." + d.key;
+    problems.push_back(std::move(d));
+  }
+  if (!part.full_turn) {
+    problems.push_back(problem("part", 0.0, "the roughing rings go all round the part's axis: rough a cam or a gear"));
+  }
+  if (!problems.empty()) throw core::InvalidInput(std::move(problems));
+
+  const double s = o.stock_to_leave_mm;
+  const Tool grown = grown_tool(tool, s);
+  const double corner = corner_radius_of(tool);
+  const double top = surface::bounding_annulus(stock, part).z_max_mm;
+  const double low = design_low_mm(part) + s;  // no tip touching the target is lower
+  if (!(top > low)) {
+    throw core::InvalidInput({problem("stock", top,
+                                      "the blank's top must be above the lowest point of the target (the design's "
+                                      "lowest point + stock to leave = " + core::format_number(low) + " mm)")});
+  }
+
+  RoughPlan plan;
+  plan.stepover_mm = o.stepover_mm > 0.0 ? o.stepover_mm : o.stepover_fraction * 2.0 * tool.radius_mm;
+  const double band = part.r_outer_mm - part.r_inner_mm;
+  const int gaps = std::max(1, static_cast<int>(std::ceil(band / plan.stepover_mm - 1e-9)));
+  for (int j = 0; j <= gaps; ++j) plan.ring_radii_mm.push_back(part.r_outer_mm - band * j / gaps);
+  const int layers = std::max(1, static_cast<int>(std::ceil((top - low) / o.stepdown_mm - 1e-9)));
+  for (int k = 1; k <= layers; ++k) plan.layer_tip_z_mm.push_back(top - (top - low) * k / layers);
+
+  // Every revolution in cutting order: per layer a ramp on its first ring, then each ring; rings alternate
+  // outward-in and inward-out from layer to layer.
+  struct Job {
+    Revolution rev;
+    int ring = 0;
+    bool ramp = false;
+  };
+  std::vector<Job> jobs;
+  const int rings = static_cast<int>(plan.ring_radii_mm.size());
+  double previous = top + o.entry_clearance_mm;
+  for (int k = 0; k < layers; ++k) {
+    const double f = plan.layer_tip_z_mm[static_cast<std::size_t>(k)];
+    for (int i = 0; i < rings; ++i) {
+      const int j = k % 2 == 0 ? i : rings - 1 - i;
+      Revolution rev{&part, &grown, plan.ring_radii_mm[static_cast<std::size_t>(j)], corner, 0.0, f, f};
+      if (i == 0) {
+        Revolution ramp = rev;
+        ramp.f0 = previous;
+        jobs.push_back({ramp, j, true});
+      }
+      jobs.push_back({rev, j, false});
+    }
+    previous = f;
+  }
+  std::vector<RevolutionPath> revs(jobs.size());
+  execution.add_total(jobs.size());
+  core::parallel_for(jobs.size(), execution, [&](std::size_t i) {
+    revs[i] = plan_revolution(jobs[i].rev, o.chord_tolerance_mm);
+    execution.add_done(1);
+  }, 1);
+
+  Toolpath& path = plan.path;
+  path.ball_radius_mm = tool.radius_mm;
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    RevolutionPath& r = revs[i];
+    // The first revolution starts in the air above the blank (reached at rapid traverse). A revolution that starts
+    // where the previous one ended (a ring after its ramp, a ramp on the ring the previous layer ended on) goes on
+    // from there; any other is reached by a straight step from the previous ring at the same angle.
+    std::size_t first = 0;
+    if (i == 0) {
+      r.poses.front().feed = FeedKind::Rapid;
+    } else if ((r.poses.front().center_mm - path.poses.back().center_mm).norm() < 1e-9) {
+      first = 1;
+    } else {
+      path.moves.push_back(LinearMove{});
+    }
+    PassInfo pass;
+    pass.kind = PassKind::Ring;
+    pass.first_pose = first == 1 ? path.poses.size() - 1 : path.poses.size();
+    pass.r_mm = jobs[i].rev.rho;
+    const int pass_index = static_cast<int>(path.passes.size());
+    for (std::size_t q = first; q < r.poses.size(); ++q) {
+      Pose p = r.poses[q];
+      p.pass = pass_index;
+      path.poses.push_back(p);
+      if (q > 0) path.moves.push_back(r.moves[q - 1]);
+    }
+    pass.last_pose = path.poses.size() - 1;
+    path.passes.push_back(pass);
+  }
+  const double retract_z = top + o.entry_clearance_mm + corner;
+  Pose end = path.poses.back();
+  end.center_mm.z() = retract_z;
+  end.contact_mm = end.center_mm - corner * end.axis;
+  end.flags = kFlagNoContact;
+  end.flank = -1;
+  end.pass = -1;
+  end.feed = FeedKind::Retract;
+  path.poses.push_back(end);
+  path.moves.push_back(LinearMove{});
+  return plan;
+}
+
+}  // namespace helicam::toolpath

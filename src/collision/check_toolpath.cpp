@@ -57,6 +57,9 @@ std::vector<core::Diagnostic> validate(const CheckOptions& o) {
   if (!(o.body_motion_miss_mm > 0.0) || !std::isfinite(o.body_motion_miss_mm)) {
     out.push_back(problem("body_motion_miss_mm", o.body_motion_miss_mm, "must be a finite length > 0 [mm]"));
   }
+  if (!(o.stock_to_leave_mm >= 0.0) || !std::isfinite(o.stock_to_leave_mm)) {
+    out.push_back(problem("stock_to_leave_mm", o.stock_to_leave_mm, "must be a finite length >= 0 [mm]"));
+  }
   if (!(o.cone_step_mm > 0.0) || !std::isfinite(o.cone_step_mm)) {
     out.push_back(problem("cone_step_mm", o.cone_step_mm, "must be a finite length > 0 [mm]"));
   }
@@ -76,19 +79,18 @@ double end_sample_spacing_mm(const toolpath::Tool& tool, const CheckOptions& o) 
 namespace detail {
 
 Evaluator::Evaluator(const GougeChecker& checker, const toolpath::Tool& tool, const CheckOptions& options)
-    : checker_(&checker),
-      options_(options),
-      tool_(tool),
-      ball_(tool.shape == toolpath::ToolShape::Ball),
-      radius_(tool.radius_mm),
-      corner_(toolpath::corner_radius_of(tool)) {
+    : checker_(&checker), options_(options) {
   std::vector<core::Diagnostic> problems = validate(options);
   for (core::Diagnostic d : toolpath::validate(tool)) {
     d.key = "tool." + d.key;
     problems.push_back(std::move(d));
   }
   if (!problems.empty()) throw core::InvalidInput(problems);
-  pieces_ = body_pieces(tool, options.cone_step_mm, options.clearance_mm + options.clearance_report_range_mm);
+  tool_ = toolpath::grown_tool(tool, options.stock_to_leave_mm);
+  ball_ = tool_.shape == toolpath::ToolShape::Ball;
+  radius_ = tool_.radius_mm;
+  corner_ = toolpath::corner_radius_of(tool_);
+  pieces_ = body_pieces(tool_, options.cone_step_mm, options.clearance_mm + options.clearance_report_range_mm);
   bodies_.push_back(ToolPart::End);
   for (const BodyPiece& p : pieces_) {
     if (std::find(bodies_.begin(), bodies_.end(), p.part) == bodies_.end()) bodies_.push_back(p.part);
@@ -586,7 +588,7 @@ GougeReport check_toolpath(const GougeChecker& checker, const toolpath::Toolpath
   for (std::size_t i = 0; i < path.poses.size(); ++i) ev.check_vertical(path.poses[i], i);
 
   GougeReport report;
-  const double s_ball = end_sample_spacing_mm(tool, options);
+  const double s_ball = end_sample_spacing_mm(toolpath::grown_tool(tool, options.stock_to_leave_mm), options);
   const double s_body = 2.0 * options.body_motion_miss_mm;
   report.ball_sample_spacing_mm = s_ball;
   report.body_sample_step_mm = options.check_bodies ? s_body : 0.0;

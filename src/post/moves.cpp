@@ -93,9 +93,9 @@ ToolPose linear_at(const ToolPose& from, const ToolPose& to, double r, double t)
 
 MoveList to_moves(const toolpath::Toolpath& path, const MoveSettings& s) {
   MoveList out;
-  out.ball_radius_mm = path.ball_radius_mm;
-  const double r = path.ball_radius_mm;
-  out.moves.emplace_back(ToolChange{s.tool_number, s.tool_length_mm, r, s.tool_name});
+  out.cl_height_mm = toolpath::cl_height_mm(path);
+  const double r = out.cl_height_mm;
+  out.moves.emplace_back(ToolChange{s.tool_number, s.tool_length_mm, path.ball_radius_mm, s.tool_name});
   out.moves.emplace_back(Spindle{s.spindle_rpm, true});
   if (path.poses.empty()) {
     out.moves.emplace_back(Spindle{0.0, true});

@@ -155,7 +155,7 @@ class Builder {
   void handle(const LinearFeed& f) {
     if (!has_last_) approach(f.to, f.pose_index);
     const ToolPose from = pose_;
-    const double r = moves_.ball_radius_mm;
+    const double r = moves_.cl_height_mm;
     const auto planned = [&](double t) { return linear_at(from, f.to, r, t); };
     const double length = ((f.to.tip_mm + r * f.to.axis) - (from.tip_mm + r * from.axis)).norm();
     feed_move(planned, nullptr, f.feed_mm_per_min, length, f.pose_index, core::angle_between(from.axis, f.to.axis), 0.0,
@@ -255,7 +255,7 @@ class Builder {
     ++out_.stats.screw_moves;
     const ToolPose from = pose_;
     const auto planned = [&](double t) { return screw_at(from, s.pitch_mm_per_rad, t * s.angle_rad); };
-    const Eigen::Vector3d c = from.tip_mm + moves_.ball_radius_mm * from.axis;
+    const Eigen::Vector3d c = from.tip_mm + moves_.cl_height_mm * from.axis;
     const double length = std::abs(s.angle_rad) * std::hypot(std::hypot(c.x(), c.y()), s.pitch_mm_per_rad);
     const int before = out_.stats.motion_blocks;
     feed_move(planned, &s, s.feed_mm_per_min, length, s.pose_index, 0.0, s.angle_rad);

@@ -166,15 +166,6 @@ std::vector<core::Diagnostic> validate(const RoughOptions& o) {
   return out;
 }
 
-Tool grown_tool(const Tool& tool, double s) {
-  Tool g = tool;
-  g.radius_mm = tool.radius_mm + s;
-  if (tool.shape == ToolShape::Ball) return g;
-  g.corner_radius_mm = corner_radius_of(tool) + s;
-  g.shape = g.corner_radius_mm > 0.0 ? ToolShape::Bull : ToolShape::Flat;
-  return g;
-}
-
 RoughPlan plan_rough(const surface::PartFaces& part, const surface::Stock& stock, const Tool& tool,
                      const RoughOptions& o, const core::Execution& execution) {
   std::vector<core::Diagnostic> problems;
@@ -243,6 +234,8 @@ RoughPlan plan_rough(const surface::PartFaces& part, const surface::Stock& stock
 
   Toolpath& path = plan.path;
   path.ball_radius_mm = tool.radius_mm;
+  path.shape = tool.shape;
+  path.corner_radius_mm = tool.shape == ToolShape::Bull ? tool.corner_radius_mm : 0.0;
   for (std::size_t i = 0; i < jobs.size(); ++i) {
     RevolutionPath& r = revs[i];
     // The first revolution starts in the air above the blank (reached at rapid traverse). A revolution that starts

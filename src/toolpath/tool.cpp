@@ -43,6 +43,16 @@ double end_depth_mm(const Tool& t, double e) {
   return std::sqrt(std::max(0.0, r * r - u * u));
 }
 
+Tool grown_tool(const Tool& tool, double s) {
+  Tool g = tool;
+  g.radius_mm = tool.radius_mm + s;
+  g.flute_length_mm = tool.flute_length_mm + s;
+  if (tool.shape == ToolShape::Ball) return g;
+  g.corner_radius_mm = corner_radius_of(tool) + s;
+  g.shape = g.corner_radius_mm > 0.0 ? ToolShape::Bull : ToolShape::Flat;
+  return g;
+}
+
 double taper_tangent_height_mm(const Tool& t) { return t.radius_mm * (1.0 + std::sin(t.taper_angle_rad)); }
 
 double cutting_radius_mm(const Tool& t, double z) {

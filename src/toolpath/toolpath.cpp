@@ -48,9 +48,19 @@ std::vector<Pose> sample_screw(const Pose& start, const ScrewMove& screw, int st
   return out;
 }
 
+double cl_height_mm(const Toolpath& path) {
+  Tool end;
+  end.shape = path.shape;
+  end.radius_mm = path.ball_radius_mm;
+  end.corner_radius_mm = path.corner_radius_mm;
+  return corner_radius_of(end);
+}
+
 Toolpath sampled(const Toolpath& path, double chord_tol, double max_axis_step) {
   Toolpath out;
   out.ball_radius_mm = path.ball_radius_mm;
+  out.shape = path.shape;
+  out.corner_radius_mm = path.corner_radius_mm;
   if (path.poses.empty()) return out;
   std::vector<std::size_t> map(path.poses.size());
   out.poses.push_back(path.poses.front());

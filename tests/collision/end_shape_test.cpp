@@ -10,6 +10,7 @@
 #include "helicam/core/error.hpp"
 #include "helicam/core/units.hpp"
 #include "helicam/toolpath/drop_cutter.hpp"
+#include "helicam/toolpath/rough.hpp"
 
 namespace helicam::collision {
 namespace {
@@ -126,6 +127,59 @@ TEST(EndShapes, ATiltedFlatOrBullEndIsRefusedNamingThePose) {
   toolpath::Pose p = dropped(ball, 37.0, 0.1, 0.5);
   p.axis = Vec(0.1, 0.0, 1.0).normalized();
   EXPECT_NO_THROW(check_pose(*g.checker, p, ball));
+}
+
+}  // namespace
+}  // namespace helicam::collision
+
+namespace helicam::collision {
+namespace {
+
+TEST(EndShapes, ARoughingIsCleanAgainstTheDesignOffsetByItsStockToLeaveAndAPoseBelowItIsCaught) {
+  const auto& g = d2_gear();
+  const toolpath::Tool flat = end_mill(ToolShape::Flat, 1.0);
+  const surface::PartExtent e = surface::part_extent(g.part);
+  surface::Stock blank;
+  blank.r_inner_mm = e.r_inner_mm;
+  blank.r_outer_mm = e.r_outer_mm;
+  blank.z_min_mm = e.z_min_mm;
+  blank.z_max_mm = e.z_max_mm + 1.0;
+  toolpath::RoughOptions ro;
+  ro.stepdown_mm = 3.0;
+  ro.stock_to_leave_mm = 0.2;
+  ro.chord_tolerance_mm = 2e-3;
+  const toolpath::RoughPlan plan = toolpath::plan_rough(g.part, blank, flat, ro);
+  CheckOptions o;
+  o.stock_to_leave_mm = ro.stock_to_leave_mm;
+  o.gouge_tolerance_mm = ro.chord_tolerance_mm + 1e-3;
+  o.motion_miss_mm = 0.02;
+  const GougeReport clean = check_toolpath(*g.checker, plan.path, flat, o);
+  EXPECT_TRUE(clean.clean()) << (clean.worst() ? describe(*clean.worst()) : "");
+  EXPECT_GT(clean.motion_samples_checked, 10000u);
+  // The same path checked against the design itself is clean too (it stays 0.2 mm above it)...
+  CheckOptions design = o;
+  design.stock_to_leave_mm = 0.0;
+  EXPECT_TRUE(check_toolpath(*g.checker, plan.path, flat, design).clean());
+  // ... and against the design offset by 50 um more than it leaves, it gouges: by 50 um normal to the face, read
+  // along the axis (up to 1 / n_z as much on the steepest flank).
+  CheckOptions more = o;
+  more.stock_to_leave_mm = ro.stock_to_leave_mm + 0.05;
+  const GougeReport deep = check_toolpath(*g.checker, plan.path, flat, more);
+  ASSERT_TRUE(deep.worst_gouge.has_value());
+  double n_z = 1.0;
+  for (const surface::Flank& f : g.part.flanks) {
+    n_z = std::min(n_z, g.part.r_inner_mm / std::hypot(g.part.r_inner_mm, f.surface.pitch_mm_per_rad));
+  }
+  EXPECT_GT(deep.worst_gouge->depth_mm, 0.05 - 2e-3);
+  EXPECT_LT(deep.worst_gouge->depth_mm, 0.05 / n_z + 2e-3);
+  // One pose of the last layer lowered by 10 um below the target is caught there.
+  toolpath::Toolpath planted = plan.path;
+  std::size_t k = planted.poses.size() - 5;
+  while (planted.poses[k].flags & toolpath::kFlagNoContact) --k;
+  planted.poses[k].center_mm.z() -= 0.01;
+  const GougeReport caught = check_toolpath(*g.checker, planted, flat, o);
+  ASSERT_TRUE(caught.worst_gouge.has_value());
+  EXPECT_NEAR(caught.worst_gouge->depth_mm, 0.01, 2e-3);
 }
 
 }  // namespace

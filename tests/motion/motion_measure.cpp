@@ -347,7 +347,7 @@ class Plan {
     const post::MotionBlock& b = effective_[k];
     const post::MotionBlock& prev = k > 0 ? effective_[k - 1] : start_;
     Curve c;
-    c.ball_radius_mm = moves_.ball_radius_mm;
+    c.ball_radius_mm = moves_.cl_height_mm;
     const auto joint_line = [&]() -> std::function<post::ToolPose(double)> {
       const post::Machine* m = &m_;
       return [m, prev, b](double t) { return post::interpolate(*m, prev, b, t); };
@@ -357,7 +357,7 @@ class Plan {
     } else {
       const std::size_t i = static_cast<std::size_t>(b.move);
       const post::ToolPose from = from_[i];
-      const double r = moves_.ball_radius_mm;
+      const double r = moves_.cl_height_mm;
       c.at = std::visit(
           Overloaded{
               [&](const post::LinearFeed& f) -> std::function<post::ToolPose(double)> {
@@ -520,7 +520,7 @@ int measure(const Options& o) {
   const Samples s = read_samples(o.samples, m);
   const surface::PartFaces part = job::part_faces(p.job, p.op->part);
   Plan plan(p, blocks);
-  const double R = p.posted.moves.ball_radius_mm;
+  const double R = p.posted.moves.cl_height_mm;
 
   // When the machine moved: the first and last sample whose joints differ from the one before.
   const auto moved = [&](std::size_t i) {

@@ -22,7 +22,7 @@ std::map<int, std::vector<ToolPose>> planned_paths(const MoveList& moves) {
       have = true;
     } else if (const auto* f = std::get_if<LinearFeed>(&mv)) {
       auto& v = out[static_cast<int>(i)];
-      for (int k = 0; k <= n; ++k) v.push_back(linear_at(at, f->to, moves.ball_radius_mm, static_cast<double>(k) / n));
+      for (int k = 0; k <= n; ++k) v.push_back(linear_at(at, f->to, moves.cl_height_mm, static_cast<double>(k) / n));
       at = f->to;
     } else if (const auto* s = std::get_if<ScrewFeed>(&mv)) {
       auto& v = out[static_cast<int>(i)];

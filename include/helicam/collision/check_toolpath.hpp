@@ -46,6 +46,9 @@ namespace helicam::collision {
 struct CheckOptions {
   /// A cutting part (ball, flute) may reach this far below the exact surface before it is a gouge [mm], > 0.
   double gouge_tolerance_mm = 0.5e-3;
+  /// The cutting parts are checked against the design offset by this (a roughing's stock to leave): the tool grown by
+  /// it (toolpath::grown_tool), the non-cutting bodies against the design itself [mm], >= 0.
+  double stock_to_leave_mm = 0.0;
   /// Gap the non-cutting bodies (neck, shank, holder) must keep to the part, and every body to the obstacles [mm], >= 0.
   double clearance_mm = 0.1;
   /// Ball gouges between motion samples deeper than gouge_tolerance_mm plus this are never missed [mm], > 0; sets the ball spacing.

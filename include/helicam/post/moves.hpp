@@ -17,7 +17,7 @@ namespace helicam::post {
 
 /// The controlled point and direction of the tool in the part frame.
 struct ToolPose {
-  Eigen::Vector3d tip_mm = Eigen::Vector3d::Zero();  ///< tool tip (ball bottom: centre - R * axis) [mm]
+  Eigen::Vector3d tip_mm = Eigen::Vector3d::Zero();  ///< tool tip (CL point - cl_height * axis; a ball's bottom) [mm]
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();   ///< unit tool axis, tip toward holder
 };
 
@@ -59,7 +59,7 @@ struct ArcFeed {
 struct ToolChange {
   int tool_number = 1;         ///< pocket / offset number (T and H words)
   double length_mm = 0.0;      ///< tool length from the gauge line to the tip [mm] (informative)
-  double ball_radius_mm = 0.0; ///< ball radius [mm]
+  double radius_mm = 0.0;      ///< tool radius R [mm] (informative)
   std::string name;            ///< tool name for comments
 };
 
@@ -83,9 +83,9 @@ struct Comment {
 
 using CanonMove = std::variant<Rapid, LinearFeed, ScrewFeed, ArcFeed, ToolChange, Spindle, Coolant, Dwell, Comment>;
 
-/// A canonical move list and the ball radius that relates tool tip and ball centre.
+/// A canonical move list and the height that relates the tool tip and the CL point.
 struct MoveList {
-  double ball_radius_mm = 0.0;  ///< R [mm]: centre = tip + R * axis
+  double cl_height_mm = 0.0;  ///< the CL point's height above the tip (toolpath::cl_height_mm) [mm]: CL = tip + h * axis
   std::vector<CanonMove> moves;
 };
 
@@ -113,6 +113,7 @@ ToolPose screw_at(const ToolPose& from, double pitch_mm_per_rad, double u_rad);
 /// The planned tool pose along an arc from `from` at parameter u in [0, angle] (exact).
 ToolPose arc_at(const ToolPose& from, const Eigen::Vector3d& centre_mm, const Eigen::Vector3d& normal, double u_rad);
 /// The planned tool pose along a straight feed at t in [0, 1]: centre linear, axis on the great circle.
-ToolPose linear_at(const ToolPose& from, const ToolPose& to, double ball_radius_mm, double t);
+/// cl_height_mm: the CL point's height above the tip (the CL point moves on the straight line).
+ToolPose linear_at(const ToolPose& from, const ToolPose& to, double cl_height_mm, double t);
 
 }  // namespace helicam::post

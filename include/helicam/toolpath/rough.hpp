@@ -48,12 +48,9 @@ struct RoughOptions {
 /// Problems with the options; key = the field name, no file.
 std::vector<core::Diagnostic> validate(const RoughOptions& options);
 
-/// The tool grown by s: radius R + s, corner r + s (a flat end becomes a bull nose of corner s), the same CL point.
-Tool grown_tool(const Tool& tool, double s_mm);
-
 /// A planned roughing and the layout it used.
 struct RoughPlan {
-  Toolpath path;                         ///< ball_radius_mm = the tool radius R
+  Toolpath path;                         ///< planned for the tool (radius, shape, corner)
   std::vector<double> layer_tip_z_mm;    ///< the tip height of each layer's floor, top first [mm]
   std::vector<double> ring_radii_mm;     ///< the CL radius of each ring, outer first [mm]
   double stepover_mm = 0.0;              ///< the ring spacing used [mm]

@@ -74,6 +74,10 @@ double corner_radius_of(const Tool& tool);
 /// [mm]: r for e <= R - r (the flat bottom), sqrt(r^2 - (e - R + r)^2) up to e = R; -infinity beyond R. The
 /// end's lower surface is the CL height minus this (+infinity where the tool is not).
 double end_depth_mm(const Tool& tool, double e_mm);
+/// The tool grown by s >= 0, what clears the design offset by s exactly when the tool does: radius R + s, corner
+/// r + s (a flat end grown by s > 0 is a bull nose of corner s), flutes s longer (its tip is s lower: the CL point and
+/// the stations of neck, shank and holder stay where they are), neck, shank and holder unchanged.
+Tool grown_tool(const Tool& tool, double s_mm);
 /// Axial station of the circle where the taper cone touches the ball, from the tip [mm]: R (1 + sin tau).
 double taper_tangent_height_mm(const Tool& tool);
 /// Radius of the cutting part at an axial station from the tip [mm] (sphere or torus, then cylinder or cone);

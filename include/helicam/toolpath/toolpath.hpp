@@ -17,6 +17,7 @@
 #include <Eigen/Core>
 
 #include "helicam/core/unbounded.hpp"
+#include "helicam/toolpath/tool.hpp"
 
 namespace helicam::toolpath {
 
@@ -84,11 +85,17 @@ struct PassInfo {
 };
 
 struct Toolpath {
-  double ball_radius_mm = 0.0;  ///< R of the tool the poses are planned for [mm]
+  double ball_radius_mm = 0.0;  ///< the radius R of the tool the poses are planned for (a ball's, or a flat or bull end's) [mm]
+  ToolShape shape = ToolShape::Ball;  ///< the end the poses are planned for
+  double corner_radius_mm = 0.0;      ///< a bull end's corner radius [mm]; 0 for the other shapes
   std::vector<Pose> poses;
   std::vector<Move> moves;      ///< moves.size() == poses.size() - 1 (empty when there are no poses)
   std::vector<PassInfo> passes;
 };
+
+/// The CL point's height above the tool tip for the end the path is planned for [mm]: R for a ball, 0 for a flat
+/// end, the corner radius for a bull nose (toolpath::corner_radius_of). Posts and simulations place the tip with it.
+double cl_height_mm(const Toolpath& path);
 
 /// The pose at parameter u of a screw that starts at `start` (exact): centre, contact and axis screwed,
 /// phi advanced by u; the other fields copied.

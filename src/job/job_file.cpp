@@ -665,6 +665,8 @@ Job parse_job(std::string_view text, const std::string& source, const std::vecto
   return job;
 }
 
+std::string operation_kind_name(OperationKind kind) { return kind == OperationKind::Rough ? "rough" : "finish"; }
+
 bool valid_name(const std::string& name) {
   return !name.empty() && name.size() <= 100 && name[0] != '.' && std::all_of(name.begin(), name.end(), [](char c) {
            return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';

@@ -104,6 +104,7 @@ json summary_json(const OperationSummary& s, const fs::path& staged) {
   const auto posted = [&](auto value) { return s.posted ? json(value) : json(); };
   return {{"name", s.name},
           {"part", s.part},
+          {"kind", s.kind},
           {"ok", s.ok},
           {"error", s.error},
           {"input_error", s.input_error},
@@ -112,6 +113,9 @@ json summary_json(const OperationSummary& s, const fs::path& staged) {
           {"screw_moves", s.screw_moves},
           {"scallop_target_mm", s.scallop_target_mm},
           {"stepover_mm", s.stepover_mm},
+          {"stock_to_leave_mm", s.stock_to_leave_mm},
+          {"layers", s.kind == "rough" ? json(s.layers) : json()},
+          {"rings", s.kind == "rough" ? json(s.rings) : json()},
           {"cut_length_mm", s.cut_length_mm},
           {"rapid_length_mm", s.rapid_length_mm},
           {"machining_time_min", s.machining_time_min},
@@ -315,16 +319,9 @@ int operation_steps(const Operation& op, const RunOptions& options) {
   return 2 + (options.post ? 1 : 0) + (options.post && (options.verify_all || op.verify) ? 1 : 0);
 }
 
-OperationSummary run_operation(const Job& job, const Operation& op, Checkers& checkers, Staging& staging,
-                               const RunOptions& options, preview::JobPreview& shown, SheetBuilder& sheet, Steps& steps) {
-  const core::Execution& execution = options.execution;
-  OperationSummary s;
-  s.name = op.name;
-  s.part = surface::part_name(op.part);
-  s.machine = op.machine.name;
-  const toolpath::Tool& tool = job.tool_of(op);
-  const collision::GougeChecker& checker = checkers.of(op.part);
-
+/// Plans a finishing operation and checks it with its gouge response; false (s.error set) when nothing was planned.
+bool plan_finish(const Job& job, const Operation& op, const collision::GougeChecker& checker, const toolpath::Tool& tool,
+                 const core::Execution& execution, Steps& steps, OperationSummary& s, collision::ResponseResult& checked) {
   toolpath::PlanOptions plan = op.plan;
   plan.gouge_tolerance_mm = op.check.gouge_tolerance_mm;
   plan.linking.link_gouge_tolerance_mm = std::min(plan.linking.link_gouge_tolerance_mm, op.check.gouge_tolerance_mm);
@@ -343,16 +340,66 @@ OperationSummary run_operation(const Job& job, const Operation& op, Checkers& ch
   for (const auto& r : planned.reach.roots) s.max_root_residual_mm = std::max(s.max_root_residual_mm, r.max_residual_mm);
   if (!planned.ok) {
     s.error = s.findings.empty() ? "no toolpath could be planned" : s.findings.front();
-    return s;
+    return false;
   }
   steps.begin("check " + op.name);
   s.passes = planned.stats.passes;
   s.scallop_target_mm = op.plan.scallop_mm;
   s.stepover_mm = planned.stats.stepover_mm;
+  checked = collision::respond(checker, planned.path, tool, op.check, op.response, plan.linking, execution);
+  return true;
+}
 
-  collision::ResponseResult checked = collision::respond(checker, planned.path, tool, op.check, op.response,
-                                                             plan.linking, execution);
-  planned.path = {};  // the checked path replaces it: not kept through the simulation (its peak memory)
+/// Plans a roughing operation from the part's blank and checks it against the design offset by its stock to leave
+/// (the check fails on any event: a roughing is not corrected); false (s.error set) when nothing was planned.
+bool plan_roughing(const Job& job, const Operation& op, const collision::GougeChecker& checker, const toolpath::Tool& tool,
+                   const core::Execution& execution, Steps& steps, OperationSummary& s, collision::ResponseResult& checked) {
+  steps.begin("plan " + op.name);
+  const surface::Stock* blank = job.stock_of(op.part);
+  if (!blank) {  // the job reader refuses this: a roughing needs its part's [[stock]]
+    s.error = "no [[stock]] for part " + surface::part_name(op.part);
+    return false;
+  }
+  toolpath::RoughPlan planned;
+  try {
+    planned = toolpath::plan_rough(checker.part(), *blank, tool, op.rough, execution);
+  } catch (const core::InvalidInput& e) {
+    s.error = core::format(e.diagnostics().front());
+    s.input_error = true;
+    return false;
+  }
+  steps.begin("check " + op.name);
+  s.passes = static_cast<int>(planned.path.passes.size());
+  s.stepover_mm = planned.stepover_mm;
+  s.layers = static_cast<int>(planned.layer_tip_z_mm.size());
+  s.rings = static_cast<int>(planned.ring_radii_mm.size());
+  s.stock_to_leave_mm = op.rough.stock_to_leave_mm;
+  collision::CheckOptions check = op.check;
+  check.stock_to_leave_mm = op.rough.stock_to_leave_mm;
+  checked.report = collision::check_toolpath(checker, planned.path, tool, check, execution);
+  checked.after = checked.report;
+  checked.ok = checked.report.clean();
+  if (!checked.ok) checked.error = collision::describe(*checked.report.worst());
+  checked.path = std::move(planned.path);
+  return true;
+}
+
+OperationSummary run_operation(const Job& job, const Operation& op, Checkers& checkers, Staging& staging,
+                               const RunOptions& options, preview::JobPreview& shown, SheetBuilder& sheet, Steps& steps) {
+  const core::Execution& execution = options.execution;
+  OperationSummary s;
+  s.name = op.name;
+  s.part = surface::part_name(op.part);
+  s.kind = operation_kind_name(op.kind);
+  s.machine = op.machine.name;
+  const toolpath::Tool& tool = job.tool_of(op);
+  const collision::GougeChecker& checker = checkers.of(op.part);
+
+  collision::ResponseResult checked;
+  const bool planned = op.kind == OperationKind::Rough
+                           ? plan_roughing(job, op, checker, tool, execution, steps, s, checked)
+                           : plan_finish(job, op, checker, tool, execution, steps, s, checked);
+  if (!planned) return s;
   const collision::GougeReport& found = checked.report;
   s.gouge_events = found.gouge_count();
   s.collision_events = found.collision_count();

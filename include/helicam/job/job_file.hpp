@@ -16,6 +16,7 @@
 #include "helicam/surface/part_faces.hpp"
 #include "helicam/surface/stock.hpp"
 #include "helicam/toolpath/plan.hpp"
+#include "helicam/toolpath/rough.hpp"
 #include "helicam/toolpath/tool.hpp"
 #include "helicam/verify/simulation.hpp"
 
@@ -39,12 +40,23 @@ enum class AxisChoice {
 /// (path_tolerance_mm) each get by default: together they stay within it, as the LinuxCNC motion tests measure.
 inline constexpr double kDefaultTrajectoryShare = 0.5;
 
-/// A finishing operation of table [[operation]].
+/// What an operation does (key kind).
+enum class OperationKind {
+  Finish,  ///< "finish": ball passes on the exact flanks (the strategies of toolpath/plan.hpp)
+  Rough,   ///< "rough": layers and rings from the part's blank down to the design offset by stock_to_leave_mm
+};
+
+/// Name of a kind in job files and reports: "finish", "rough".
+std::string operation_kind_name(OperationKind kind);
+
+/// An operation of table [[operation]].
 struct Operation {
   std::string name;                       ///< unique among the job's operations; names its output files
+  OperationKind kind = OperationKind::Finish;  ///< finishing (default) or roughing
   surface::PartKind part = surface::PartKind::WaveGenerator;  ///< the part (or tooth end setup) it cuts
   std::string tool;                       ///< name of a [[tool]]
-  toolpath::PlanOptions plan;             ///< strategy, tolerances, flanks, linking; the axis policy set from `axis`
+  toolpath::PlanOptions plan;             ///< finishing: strategy, tolerances, flanks, linking; the axis policy set from `axis`
+  toolpath::RoughOptions rough;           ///< roughing: layers, rings, stock to leave, chord tolerance
   AxisChoice axis = AxisChoice::Fixed;    ///< how the tool axis is chosen
   double feed_mm_per_min = 600.0;         ///< cutting feed [mm/min], > 0
   double rapid_mm_per_min = 10000.0;      ///< rapid traverse for the time estimate [mm/min], > 0

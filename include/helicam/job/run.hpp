@@ -19,6 +19,7 @@ namespace helicam::job {
 struct OperationSummary {
   std::string name;
   std::string part;                    ///< "wave_generator", "end_face_gear"
+  std::string kind;                    ///< "finish" or "rough" (operation_kind_name)
   bool ok = false;                     ///< planned, and clean after the operation's gouge response
   std::string error;                   ///< why not, when !ok
   bool input_error = false;            ///< the failure is bad input (a pose the machine cannot reach), not a check
@@ -27,6 +28,9 @@ struct OperationSummary {
   int screw_moves = 0;
   double scallop_target_mm = 0.0;      ///< the scallop height the stepover is planned for [mm]
   double stepover_mm = 0.0;
+  double stock_to_leave_mm = 0.0;      ///< what the operation leaves above the design [mm] (a finish: 0)
+  int layers = 0;                      ///< a roughing's layers
+  int rings = 0;                       ///< a roughing's rings per layer
   double cut_length_mm = 0.0;          ///< ball-centre length of every move but rapids: passes, links, plunges, retracts [mm]
   double rapid_length_mm = 0.0;        ///< length of rapid moves [mm]
   double machining_time_min = 0.0;     ///< at the operation's feed and rapid speeds [min]

@@ -327,6 +327,10 @@ PlanResult plan_finishing(const PartFaces& part, const Tool& tool, const PlanOpt
     d.key = "tool." + d.key;
     res.problems.push_back(std::move(d));
   }
+  if (res.problems.empty() && tool.shape != ToolShape::Ball) {  // the strategies place ball contacts
+    res.problems.push_back({"", "tool.shape", 0, 0, shape_name(tool.shape),
+                            "the finishing strategies plan ball contacts: allowed: a ball end mill (shape = \"ball\")"});
+  }
   if (!res.problems.empty()) return res;
   res.problems = validate(o, tool, part);
   if (!res.problems.empty()) return res;

@@ -25,6 +25,13 @@ std::string shape_name(ToolShape shape) {
   return "ball";
 }
 
+std::optional<ToolShape> shape_named(std::string_view name) {
+  for (const ToolShape s : {ToolShape::Ball, ToolShape::Flat, ToolShape::Bull}) {
+    if (name == shape_name(s)) return s;
+  }
+  return std::nullopt;
+}
+
 double corner_radius_of(const Tool& t) {
   switch (t.shape) {
     case ToolShape::Ball: return t.radius_mm;

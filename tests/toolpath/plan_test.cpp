@@ -204,6 +204,21 @@ TEST(Plan, BadOptionsNameTheirKeys) {
   const PlanResult big = plan_finishing(part, test::ball(5.0), PlanOptions{});
   EXPECT_FALSE(big.ok);
   EXPECT_TRUE(has_key(big.problems, "tool.radius_mm"));
+  // The strategies place ball contacts: a flat or bull end is refused, naming its shape.
+  Tool flat = test::ball(0.5);
+  flat.shape = ToolShape::Flat;
+  Tool bull = test::ball(0.5);
+  bull.shape = ToolShape::Bull;
+  bull.corner_radius_mm = 0.2;
+  for (const Tool& t : {flat, bull}) {
+    const PlanResult r = plan_finishing(part, t, PlanOptions{});
+    EXPECT_FALSE(r.ok);
+    EXPECT_TRUE(r.path.poses.empty());
+    ASSERT_EQ(r.problems.size(), 1u);
+    EXPECT_EQ(r.problems.front().key, "tool.shape");
+    EXPECT_EQ(r.problems.front().value, shape_name(t.shape));
+    EXPECT_NE(r.problems.front().message.find("ball end mill"), std::string::npos);
+  }
 }
 
 TEST(Plan, D2FinishingPlanIsFastAndLinked) {

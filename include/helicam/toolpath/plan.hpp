@@ -70,7 +70,7 @@ bool selected(const surface::PartFaces& part, int k, FlankSelection selection);
 std::vector<int> selected_flanks(const surface::PartFaces& part, FlankSelection selection);
 
 /// Finishing toolpath for the selected flanks of a part: validates the tool and options (problems name the
-/// key; tool keys are prefixed "tool."), computes reachability, builds the passes, sets the tool axes, links.
+/// key; tool keys are prefixed "tool."; a tool other than a ball end mill is "tool.shape"), computes reachability, builds the passes, sets the tool axes, links.
 /// Polls execution.stop at every pass (throws core::Cancelled).
 PlanResult plan_finishing(const surface::PartFaces& part, const Tool& tool, const PlanOptions& options = {},
                           const core::Execution& execution = {});

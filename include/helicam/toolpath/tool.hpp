@@ -8,7 +8,9 @@
 /// The CL point, the point a pose places (Pose::center_mm), is the disc's centre: on the axis, r above the tip
 /// (the ball's centre; the flat end's tip).
 
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "helicam/core/error.hpp"
@@ -31,6 +33,8 @@ enum class ToolShape {
 
 /// Name of a shape in job files and reports: "ball", "flat", "bull".
 std::string shape_name(ToolShape shape);
+/// The shape shape_name() gives this name; none for any other text.
+std::optional<ToolShape> shape_named(std::string_view name);
 
 /// An end mill. The cutting part above its end (the ball, or the flat end's corner) is a cylinder of radius R,
 /// or, for a tapered ball mill, a cone tangent to the ball.

@@ -31,8 +31,9 @@ const std::vector<std::string> kTables = {"design", "parts", "tool", "operation"
 // The keys each table allows: the readers reject others, and overrides (--set, sweeps) are checked against them.
 const std::vector<std::string> kDesignKeys = {"U", "z_E", "z_O", "lambda", "h_mm", "R_f_mm", "R_a_mm", "hand",
                                               "tooth_width_deg", "friction_coefficient"};
-const std::vector<std::string> kToolKeys = {"name", "radius_mm", "flute_length_mm", "taper_angle_deg", "neck_radius_mm",
-                                            "neck_length_mm", "shank_radius_mm", "shank_length_mm", "holder"};
+const std::vector<std::string> kToolKeys = {"name", "shape", "radius_mm", "corner_radius_mm", "flute_length_mm",
+                                            "taper_angle_deg", "neck_radius_mm", "neck_length_mm", "shank_radius_mm",
+                                            "shank_length_mm", "holder"};
 const std::vector<std::string> kOperationKeys = {"name", "part", "tool", "strategy", "ordering", "flanks", "scallop_mm", "chord_tolerance_mm",
     "pencil_passes", "r_min_mm", "r_max_mm", "axis", "lead_deg", "tilt_deg", "max_axis_step_deg",
     "rapids", "clearance_mm", "retract_mm", "lead_radius_mm", "feed_mm_per_min",
@@ -133,6 +134,23 @@ Limits read_limits(const toml::table& table, std::string_view text, const std::s
 }
 
 
+/// The keys `shape` and `corner_radius_mm` of a [[tool]]: the corner radius is required for a bull nose and
+/// refused for the other shapes (a ball's is its radius, a flat end's 0).
+void read_shape_keys(TableReader& t, toolpath::Tool& tool) {
+  if (const auto shape = t.choice("shape", {"ball", "flat", "bull"})) tool.shape = *toolpath::shape_named(*shape);
+  if (tool.shape == toolpath::ToolShape::Bull) {
+    t.require("corner_radius_mm", "the corner radius of a bull nose in mm, > 0 and < radius_mm");
+    tool.corner_radius_mm =
+        t.size_at_most("corner_radius_mm", "the corner radius, > 0 and < radius_mm", kMaxToolLength_mm, "mm")
+            .value_or(tool.corner_radius_mm);
+  } else if (t.has("corner_radius_mm") && !t.failed("shape")) {
+    t.reject("corner_radius_mm",
+             fmt::format("applies only with shape = \"bull\" (a {} end's corner radius is {}); allowed: leave it out, "
+                         "or set shape = \"bull\"",
+                         toolpath::shape_name(tool.shape), tool.shape == toolpath::ToolShape::Ball ? "its radius_mm" : "0"));
+  }
+}
+
 /// [[tool]] tables.
 std::vector<NamedTool> read_tools(const toml::array* tables, std::string_view text, const std::string& source,
                                   std::vector<Diagnostic>& problems) {
@@ -145,7 +163,7 @@ std::vector<NamedTool> read_tools(const toml::array* tables, std::string_view te
     t.reject_unknown(kToolKeys);
     NamedTool named;
     t.require("name", "the name operations refer to");
-    t.require("radius_mm", "the ball radius in mm");
+    t.require("radius_mm", "the tool radius in mm");
     named.name = t.text("name", "the tool's name").value_or("");
     if (table->get("name") && table->get("name")->is_string() && !valid_name(named.name)) {
       t.reject("name", kNameRule);
@@ -154,7 +172,8 @@ std::vector<NamedTool> read_tools(const toml::array* tables, std::string_view te
     const auto length = [&](const char* key, const char* what, double fallback) {
       return t.size_at_most(key, what, kMaxToolLength_mm, "mm").value_or(fallback);
     };
-    tool.radius_mm = length("radius_mm", "the ball radius, > 0", tool.radius_mm);
+    read_shape_keys(t, tool);
+    tool.radius_mm = length("radius_mm", "the tool radius, > 0", tool.radius_mm);
     tool.flute_length_mm = length("flute_length_mm", "the cutting length", tool.flute_length_mm);
     if (const auto taper = t.number_in("taper_angle_deg", "the taper half-angle", 0.0, 90.0, "deg")) {
       tool.taper_angle_rad = core::deg_to_rad(*taper);
@@ -366,6 +385,13 @@ std::vector<Operation> read_operations(const toml::array* tables, const Job& job
       for (const NamedTool& candidate : job.tools) names += (names.empty() ? "\"" : ", \"") + candidate.name + "\"";
       t.reject("tool", fmt::format("no [[tool]] has this name; the job's tools: {}", names.empty() ? "none" : names));
     }
+    // Every operation kind finishes with ball contacts (toolpath::plan_finishing): a flat or bull end is refused.
+    const bool ball = tool && tool->tool.shape == toolpath::ToolShape::Ball;
+    if (tool && !ball) {
+      t.reject("tool", fmt::format("tool \"{}\" has shape = \"{}\"; the operations (strategy \"helix\" or \"radial\") "
+                                   "plan ball contacts: allowed: a [[tool]] with shape = \"ball\"",
+                                   tool->name, toolpath::shape_name(tool->tool.shape)));
+    }
     read_plan_keys(t, *table, job, op);
     op.feed_mm_per_min = t.number_in("feed_mm_per_min", "the cutting feed", kMinFeed_mm_per_min, kMaxFeed_mm_per_min,
                                      "mm/min")
@@ -379,7 +405,7 @@ std::vector<Operation> read_operations(const toml::array* tables, const Job& job
                                         : collision::ResponseKind::Retract;
     }
     op.check.gouge_tolerance_mm = t.number("gouge_tolerance_mm", "mm").value_or(op.check.gouge_tolerance_mm);
-    if (tool && table->get("gouge_tolerance_mm") && std::isfinite(op.check.gouge_tolerance_mm) &&
+    if (ball && table->get("gouge_tolerance_mm") && std::isfinite(op.check.gouge_tolerance_mm) &&
         !(op.check.gouge_tolerance_mm < tool->tool.radius_mm)) {
       t.reject("gouge_tolerance_mm", fmt::format("must be below the ball radius {} mm of tool \"{}\"",
                                                  core::format_number(tool->tool.radius_mm), tool->name));
@@ -414,7 +440,7 @@ std::vector<Operation> read_operations(const toml::array* tables, const Job& job
                                             other.name, op.tool_number, other.tool));
       }
     }
-    if (tool) check_against_part(t, *table, job, op, *tool);
+    if (ball) check_against_part(t, *table, job, op, *tool);
     ops.push_back(std::move(op));
   }
   return ops;

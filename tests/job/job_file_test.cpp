@@ -235,3 +235,97 @@ TEST(JobFile, ToolTooLargeForTheRootsIsRejectedBeforePlanning) {
 
 }  // namespace
 }  // namespace helicam::job
+
+namespace helicam::job {
+namespace {
+
+/// A [[tool]] named "t" of radius 3 mm with the extra lines `keys`, after the design.
+std::string tool_job(const std::string& keys) {
+  return kD2 + "[[tool]]\nname = \"t\"\nradius_mm = 3.0\n" + keys;
+}
+
+/// The only diagnostic of a job that must be rejected.
+core::Diagnostic only_problem(const std::string& text) {
+  const auto ds = rejected(text);
+  if (ds.size() != 1u) {
+    std::string all;
+    for (const auto& d : ds) all += core::format(d) + "\n";
+    ADD_FAILURE() << ds.size() << " problems:\n" << all;
+    return ds.empty() ? core::Diagnostic{} : ds.front();
+  }
+  return ds.front();
+}
+
+TEST(JobFile, ToolShapes) {
+  const Job ball = parse_job(tool_job(""), "j.toml");
+  EXPECT_EQ(ball.tools[0].tool.shape, toolpath::ToolShape::Ball);  // the default
+  EXPECT_EQ(ball.tools[0].tool.corner_radius_mm, 0.0);
+  EXPECT_EQ(parse_job(tool_job("shape = \"ball\"\n"), "j.toml").tools[0].tool.shape, toolpath::ToolShape::Ball);
+  const Job flat = parse_job(tool_job("shape = \"flat\"\n"), "j.toml");
+  EXPECT_EQ(flat.tools[0].tool.shape, toolpath::ToolShape::Flat);
+  EXPECT_EQ(toolpath::corner_radius_of(flat.tools[0].tool), 0.0);
+  const Job bull = parse_job(tool_job("shape = \"bull\"\ncorner_radius_mm = 0.5\n"), "j.toml");
+  EXPECT_EQ(bull.tools[0].tool.shape, toolpath::ToolShape::Bull);
+  EXPECT_EQ(bull.tools[0].tool.corner_radius_mm, 0.5);
+  // --set reaches the new keys too.
+  const Job set = parse_job(tool_job(""), "j.toml",
+                            {{"tool.t.shape", "bull", "--set"}, {"tool.t.corner_radius_mm", "1.25", "--set"}});
+  EXPECT_EQ(set.tools[0].tool.shape, toolpath::ToolShape::Bull);
+  EXPECT_EQ(set.tools[0].tool.corner_radius_mm, 1.25);
+}
+
+TEST(JobFile, BadToolShapesNameTheKeyAndValue) {
+  struct Case {
+    std::string keys;
+    std::string key;
+    int line;
+    std::string value;
+    std::vector<std::string> says;
+  };
+  // The [[tool]] table starts at line 8; its extra keys from line 11.
+  const std::vector<Case> cases = {
+      {"shape = \"round\"\n", "tool[0].shape", 11, "\"round\"", {"\"ball\", \"flat\", \"bull\""}},
+      {"shape = 1\n", "tool[0].shape", 11, "1", {"\"ball\", \"flat\", \"bull\""}},
+      {"shape = \"bull\"\n", "tool[0].corner_radius_mm", 8, "", {"missing", "corner radius of a bull nose"}},
+      {"shape = \"flat\"\ncorner_radius_mm = 0.5\n", "tool[0].corner_radius_mm", 12, "0.5",
+       {"applies only with shape = \"bull\"", "flat end's corner radius is 0"}},
+      {"corner_radius_mm = 0.5\n", "tool[0].corner_radius_mm", 11, "0.5",
+       {"applies only with shape = \"bull\"", "ball end's corner radius is its radius_mm"}},
+      {"shape = \"bull\"\ncorner_radius_mm = 3.0\n", "tool[0].corner_radius_mm", 12, "3.0", {"< radius_mm = 3"}},
+      {"shape = \"bull\"\ncorner_radius_mm = 4\n", "tool[0].corner_radius_mm", 12, "4", {"< radius_mm = 3"}},
+      {"shape = \"bull\"\ncorner_radius_mm = 0\n", "tool[0].corner_radius_mm", 12, "0", {"> 0"}},
+      {"shape = \"bull\"\ncorner_radius_mm = 1e308\n", "tool[0].corner_radius_mm", 12, "1e308", {"at most 1000 mm"}},
+      {"shape = \"bull\"\ncorner_radius_mm = nan\n", "tool[0].corner_radius_mm", 12, "nan", {"finite"}},
+      {"shape = \"bull\"\ncorner_radius_mm = \"1\"\n", "tool[0].corner_radius_mm", 12, "\"1\"", {"must be a number"}},
+      {"shape = \"flat\"\ntaper_angle_deg = 5\n", "tool[0].taper_angle_deg", 12, "5",
+       {"only a ball end mill can be tapered"}},
+      {"shape = \"bull\"\ncorner_radius_mm = 1\nflute_length_mm = 0.5\n", "tool[0].flute_length_mm", 13, "0.5",
+       {"corner_radius_mm = 1"}},
+  };
+  for (const Case& c : cases) {
+    const core::Diagnostic d = only_problem(tool_job(c.keys));
+    EXPECT_EQ(d.file, "job.toml") << c.keys;
+    EXPECT_EQ(d.key, c.key) << c.keys;
+    EXPECT_EQ(d.line, c.line) << c.keys;
+    EXPECT_EQ(d.value, c.value) << c.keys;
+    for (const std::string& s : c.says) EXPECT_NE(d.message.find(s), std::string::npos) << s << "\n" << d.message;
+  }
+}
+
+TEST(JobFile, OperationsRefuseAToolThatIsNotABall) {
+  for (const std::string& shape : {std::string("shape = \"flat\"\n"), std::string("shape = \"bull\"\ncorner_radius_mm = 1\n")}) {
+    const std::string name = shape.find("flat") != std::string::npos ? "flat" : "bull";
+    const core::Diagnostic d = only_problem(tool_job(shape) + "[[operation]]\nname = \"o\"\npart = \"end_face_gear\"\n"
+                                                              "tool = \"t\"\ngouge_tolerance_mm = 0.001\n");
+    EXPECT_EQ(d.key, "operation[0].tool");
+    EXPECT_EQ(d.value, "\"t\"");
+    EXPECT_GT(d.line, 0);
+    for (const std::string& s : {"tool \"t\" has shape = \"" + name + "\"", std::string("ball contacts"),
+                                 std::string("allowed: a [[tool]] with shape = \"ball\"")}) {
+      EXPECT_NE(d.message.find(s), std::string::npos) << s << "\n" << d.message;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace helicam::job

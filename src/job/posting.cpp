@@ -53,7 +53,13 @@ post::ProgramHeader program_header(const ToolpathOrigin& origin, double ball_rad
   header.operation = origin.operation;
   header.part = origin.header_part.empty() ? origin.part : origin.header_part;
   header.setup = origin.setup;
-  header.tool = origin.tool_text.empty() ? fmt::format("{} (ball R {} mm)", origin.tool, ball_radius_mm) : origin.tool_text;
+  const toolpath::ToolShape shape = origin.tool_shape ? origin.tool_shape->shape : toolpath::ToolShape::Ball;
+  const std::string corner = shape == toolpath::ToolShape::Bull
+                                 ? fmt::format(", corner r {} mm", origin.tool_shape->corner_radius_mm)
+                                 : std::string();
+  header.tool = origin.tool_text.empty()
+                    ? fmt::format("{} ({} R {} mm{})", origin.tool, toolpath::shape_name(shape), ball_radius_mm, corner)
+                    : origin.tool_text;
   header.stock = origin.stock;
   header.tool_list = origin.tool_list;
   header.tolerances = origin.tolerances.empty()

@@ -83,8 +83,10 @@ json tools_json(const Job& job) {
     const toolpath::Tool& k = t.tool;
     tools.push_back({{"name", t.name},
                      {"numbers", numbers},
-                     {"shape", tool_shape(k)},
+                     {"shape", toolpath::shape_name(k.shape)},
+                     {"description", tool_shape(k)},
                      {"radius_mm", k.radius_mm},
+                     {"corner_radius_mm", toolpath::corner_radius_of(k)},
                      {"taper_deg", core::rad_to_deg(k.taper_angle_rad)},
                      {"flute_length_mm", k.flute_length_mm},
                      {"neck_radius_mm", k.neck_radius_mm},
@@ -184,7 +186,7 @@ void SheetBuilder::add_operation(const Operation& op, const toolpath::Toolpath& 
   if (!path.poses.empty()) {
     const toolpath::Pose& p = path.poses[path.passes.empty() ? 0 : path.passes.front().first_pose];
     o.tool_axis = p.axis.normalized().cast<float>();
-    o.tool_tip_mm = (p.center_mm - tool.radius_mm * p.axis.normalized()).cast<float>();
+    o.tool_tip_mm = (p.center_mm - toolpath::corner_radius_of(tool) * p.axis.normalized()).cast<float>();
   }
   scene_.operations.push_back(std::move(o));
 }

@@ -12,6 +12,12 @@ namespace helicam::job {
 double stick_out_mm(const toolpath::Tool& t) { return t.flute_length_mm + t.neck_length_mm + t.shank_length_mm; }
 
 std::string tool_shape(const toolpath::Tool& t) {
+  switch (t.shape) {
+    case toolpath::ToolShape::Flat: return fmt::format("flat end mill R {} mm", t.radius_mm);
+    case toolpath::ToolShape::Bull:
+      return fmt::format("bull nose end mill R {} mm, corner r {} mm", t.radius_mm, t.corner_radius_mm);
+    case toolpath::ToolShape::Ball: break;
+  }
   return t.taper_angle_rad > 0.0
              ? fmt::format("tapered ball end mill R {} mm, taper {} deg", t.radius_mm, core::rad_to_deg(t.taper_angle_rad))
              : fmt::format("ball end mill R {} mm", t.radius_mm);

@@ -68,12 +68,15 @@ std::vector<double> tool_profile_mm(const toolpath::Tool& tool) {
   std::vector<double> rz = {0.0, 0.0};
   for (const toolpath::ToolSection& s : toolpath::envelope(tool)) {
     if (s.part == toolpath::ToolPart::End) {
-      // The sphere of radius R about (0, R), sampled between the section's stations.
+      // The flat bottom out to R - r (none for a ball), then the corner (the ball's sphere, the bull's torus)
+      // sampled between the section's stations (none for a flat end).
       constexpr int kSteps = 8;
-      const double R = tool.radius_mm;
-      for (int i = 1; i <= kSteps; ++i) {
-        const double z = s.z_begin_mm + (s.z_end_mm - s.z_begin_mm) * i / kSteps;
-        rz.insert(rz.end(), {std::sqrt(std::max(0.0, R * R - (z - R) * (z - R))), z});
+      const double bottom = tool.radius_mm - toolpath::corner_radius_of(tool);
+      if (bottom > 0.0) rz.insert(rz.end(), {bottom, 0.0});
+      const int steps = s.z_end_mm > s.z_begin_mm ? kSteps : 0;
+      for (int i = 1; i <= steps; ++i) {
+        const double z = s.z_begin_mm + (s.z_end_mm - s.z_begin_mm) * i / steps;
+        rz.insert(rz.end(), {toolpath::cutting_radius_mm(tool, z), z});
       }
     } else {
       rz.insert(rz.end(), {s.r_begin_mm, s.z_begin_mm, s.r_end_mm, s.z_end_mm});

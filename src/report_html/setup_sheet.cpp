@@ -154,13 +154,13 @@ std::string setups_section(const json& setups) {
 }
 
 std::string tools_section(const json& tools) {
-  Table t({"tool", "T", "shape", "radius [mm]", "flute length [mm]", "neck r x length [mm]", "shank r x length [mm]",
-           "stick-out [mm]", "overall length [mm]"});
+  Table t({"tool", "T", "shape", "radius [mm]", "corner radius [mm]", "flute length [mm]", "neck r x length [mm]",
+           "shank r x length [mm]", "stick-out [mm]", "overall length [mm]"});
   for (const json& x : tools) {
     std::string numbers;
     for (const json& n : x.at("numbers")) numbers += (numbers.empty() ? "" : ", ") + n.dump();
-    t.row({x.at("name").get<std::string>(), numbers, x.at("shape").get<std::string>(), number(x.at("radius_mm")),
-           number(x.at("flute_length_mm")),
+    t.row({x.at("name").get<std::string>(), numbers, x.at("description").get<std::string>(), number(x.at("radius_mm")),
+           number(x.at("corner_radius_mm")), number(x.at("flute_length_mm")),
            number(x.at("neck_radius_mm")) + " x " + number(x.at("neck_length_mm")),
            number(x.at("shank_radius_mm")) + " x " + number(x.at("shank_length_mm")), number(x.at("stick_out_mm")),
            number(x.at("overall_length_mm"))},

@@ -6,6 +6,8 @@
 
 #include "helicam/core/error.hpp"
 #include "helicam/core/units.hpp"
+#include "helicam/job/setup_sheet.hpp"
+#include "helicam/job/tool_table.hpp"
 
 namespace helicam::job {
 namespace {
@@ -324,6 +326,49 @@ TEST(JobFile, OperationsRefuseAToolThatIsNotABall) {
                                  std::string("allowed: a [[tool]] with shape = \"ball\"")}) {
       EXPECT_NE(d.message.find(s), std::string::npos) << s << "\n" << d.message;
     }
+  }
+}
+
+TEST(JobFile, ToolTableHeaderAndReportDescribeEachShape) {
+  // A flat or bull end cannot be given to an operation yet: the job's operation is added here.
+  const auto with_operation = [](const std::string& keys) {
+    Job job = parse_job(tool_job(keys), "j.toml");
+    Operation op;
+    op.name = "o";
+    op.tool = "t";
+    op.tool_number = 2;
+    job.operations.push_back(op);
+    return job;
+  };
+  struct Case {
+    std::string keys;
+    std::string shape;
+    std::string text;
+    double corner_mm;
+  };
+  const std::vector<Case> cases = {
+      {"", "ball", "ball end mill R 3 mm", 3.0},
+      {"taper_angle_deg = 5\nneck_radius_mm = 2\n", "ball", "tapered ball end mill R 3 mm, taper 5 deg", 3.0},
+      {"shape = \"flat\"\n", "flat", "flat end mill R 3 mm", 0.0},
+      {"shape = \"bull\"\ncorner_radius_mm = 0.5\n", "bull", "bull nose end mill R 3 mm, corner r 0.5 mm", 0.5},
+  };
+  for (const Case& c : cases) {
+    const Job job = with_operation(c.keys);
+    EXPECT_EQ(tool_shape(job.tools[0].tool), c.text);
+    const std::vector<post::ToolTableEntry> table = tool_table_entries(job, [](std::size_t) { return true; });
+    ASSERT_EQ(table.size(), 1u);
+    EXPECT_EQ(table[0].number, 2);
+    EXPECT_EQ(table[0].diameter_mm, 6.0);
+    EXPECT_EQ(table[0].comment, "t " + c.text);
+    EXPECT_EQ(tool_description(job, job.operations[0]).rfind("T2 t: " + c.text + ", flutes 6 mm,", 0), 0u)
+        << tool_description(job, job.operations[0]);
+    const nlohmann::json tools = tools_json(job);
+    ASSERT_EQ(tools.size(), 1u);
+    EXPECT_EQ(tools[0]["shape"], c.shape);
+    EXPECT_EQ(tools[0]["description"], c.text);
+    EXPECT_EQ(tools[0]["radius_mm"], 3.0);
+    EXPECT_EQ(tools[0]["corner_radius_mm"], c.corner_mm);
+    EXPECT_EQ(tools[0]["numbers"], nlohmann::json::array({2}));
   }
 }
 

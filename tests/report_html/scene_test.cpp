@@ -136,6 +136,36 @@ TEST(ToolProfile, RunsFromTheTipOverTheBallToTheHolderTop) {
   EXPECT_EQ(widest, tool.holder.front().radius_bottom_mm);
 }
 
+TEST(ToolProfile, DrawsTheFlatBottomAndTheBullNoseCorner) {
+  toolpath::Tool flat;
+  flat.shape = toolpath::ToolShape::Flat;
+  flat.radius_mm = 2.0;
+  toolpath::Tool bull = flat;
+  bull.shape = toolpath::ToolShape::Bull;
+  bull.corner_radius_mm = 0.5;
+  for (const toolpath::Tool& tool : {flat, bull}) {
+    const double R = tool.radius_mm, r = toolpath::corner_radius_of(tool);
+    const std::vector<double> rz = report_html::tool_profile_mm(tool);
+    ASSERT_EQ(rz.size() % 2, 0u);
+    // From the tip on the axis straight out along the flat bottom to R - r.
+    EXPECT_EQ(rz[0], 0.0);
+    EXPECT_EQ(rz[1], 0.0);
+    EXPECT_EQ(rz[2], R - r);
+    EXPECT_EQ(rz[3], 0.0);
+    bool reached_r = false;
+    for (std::size_t i = 2; i < rz.size(); i += 2) {
+      EXPECT_GE(rz[i + 1], rz[i - 1] - 1e-12) << "z goes up from the tip";
+      if (rz[i + 1] > 0.0 && rz[i + 1] <= r) {  // on the corner: (radius - (R - r))^2 + (z - r)^2 = r^2
+        const double u = rz[i] - (R - r), w = rz[i + 1] - r;
+        EXPECT_NEAR(u * u + w * w, r * r, 1e-9) << i;
+      }
+      if (rz[i] == R && rz[i + 1] <= r + 1e-12) reached_r = true;  // R where the corner ends (at the tip when flat)
+    }
+    EXPECT_TRUE(reached_r);
+    EXPECT_NEAR(rz[rz.size() - 1], toolpath::overall_length_mm(tool), 1e-9);
+  }
+}
+
 TEST(SetupSheet, HasEveryOperationRowAndRejectsAnOperationWithoutItsSetup) {
   const nlohmann::json report = nlohmann::json::parse(R"({
     "job": "j.toml", "helicam_version": "0", "ok": false,
@@ -143,7 +173,8 @@ TEST(SetupSheet, HasEveryOperationRowAndRejectsAnOperationWithoutItsSetup) {
     "setups": [{"name": "wave_generator", "part": "wave_generator", "face": "up", "allowance_mm": 0.05,
                 "stock": {"r_inner_mm": 30, "r_outer_mm": 45, "z_min_mm": -10, "z_max_mm": 6.05},
                 "fixtures": [{"machine": "m", "work_offset_code": "G54", "work_offset_mm": [0, 0, 0], "rotary": []}]}],
-    "tools": [{"name": "b<3>", "numbers": [3], "shape": "ball", "radius_mm": 3, "flute_length_mm": 6,
+    "tools": [{"name": "b<3>", "numbers": [3], "shape": "ball", "description": "ball end mill R 3 mm",
+               "radius_mm": 3, "corner_radius_mm": 3, "flute_length_mm": 6,
                "neck_radius_mm": 2.8, "neck_length_mm": 10, "shank_radius_mm": 3, "shank_length_mm": 30,
                "stick_out_mm": 46, "overall_length_mm": 66}],
     "operations": [{"name": "cam", "part": "wave_generator", "ok": false, "error": "gouges </script>",
@@ -173,6 +204,7 @@ TEST(SetupSheet, HasEveryOperationRowAndRejectsAnOperationWithoutItsSetup) {
   EXPECT_NE(html.find("<td data-key=\"program\"><a href=\"cam.ngc\">cam.ngc</a></td>"), std::string::npos);
   EXPECT_NE(html.find("<li class=\"error\">gouges &lt;/script&gt;</li>"), std::string::npos);
   EXPECT_NE(html.find("b&lt;3&gt;"), std::string::npos);
+  EXPECT_NE(html.find("<td>ball end mill R 3 mm</td><td>3</td><td>3</td><td>6</td>"), std::string::npos);  // shape, R, r
   EXPECT_NE(html.find("id=\"helicam-scene\""), std::string::npos);
   EXPECT_NE(html.find("THREE"), std::string::npos);  // three.js inlined
   EXPECT_EQ(html.find("src=\"http"), std::string::npos);  // nothing fetched

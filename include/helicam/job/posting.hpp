@@ -50,7 +50,9 @@ struct Posted {
 /// The settings a toolpath's origin gives (`helicam run` writes them into the toolpath file): its feed, spindle,
 /// tool number, tolerance and tool length, the defaults for what it does not say.
 PostSettings post_settings(const ToolpathOrigin& origin);
-/// The program header of a toolpath's origin, as `helicam run` writes it and `helicam post` reproduces it.
+/// The program header of a toolpath's origin, as `helicam run` writes it and `helicam post` reproduces it. Its tool
+/// line is origin.tool_text, else the tool's name, shape and radius: "ball3 (ball R 3 mm)", "(bull R 3 mm, corner r
+/// 0.5 mm)" (a ball without origin.tool_shape).
 post::ProgramHeader program_header(const ToolpathOrigin& origin, double ball_radius_mm, const std::string& version);
 
 /// Posts a toolpath. Throws core::InvalidInput for a pose the machine cannot reach (naming pose and axis) and

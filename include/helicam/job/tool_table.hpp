@@ -16,7 +16,8 @@ namespace helicam::job {
 /// Stick-out: the length from the tip to the holder's face (flutes, neck and visible shank) [mm].
 double stick_out_mm(const toolpath::Tool& tool);
 
-/// "ball end mill R 3 mm" (or tapered, with its taper angle).
+/// "ball end mill R 3 mm" (or tapered, with its taper angle), "flat end mill R 3 mm", "bull nose end mill R 3 mm,
+/// corner r 0.5 mm".
 std::string tool_shape(const toolpath::Tool& tool);
 
 /// One entry per T number of the job's operations for which `include(i)` holds (i: index in job.operations;

@@ -71,7 +71,8 @@ struct Scene {
 /// (tolerance doubled until at most options.max_path_points remain); every change of move kind is kept.
 DrawnPath drawn_path(const toolpath::Toolpath& path, const SceneOptions& options = {});
 
-/// The tool's outline as r z pairs from the tip (0, 0) over the ball, flutes, neck, shank and holder [mm].
+/// The tool's outline as r z pairs from the tip (0, 0) over the end (a ball; a flat bottom and its torus corner),
+/// flutes, neck, shank and holder [mm].
 std::vector<double> tool_profile_mm(const toolpath::Tool& tool);
 
 /// A height grid as drawn: cells with a finite deviation, every k-th row and column so that at most

@@ -333,7 +333,8 @@ Profile tool_profile(const toolpath::Tool& tool, const PreviewOptions& options) 
     throw core::InvalidInput(std::move(problems));
   }
   Profile p;
-  const double R = tool.radius_mm;
+  const double corner = toolpath::corner_radius_of(tool);
+  const double bottom = tool.radius_mm - corner;  // radius of the flat bottom: 0 for a ball
   p.stations.push_back({0.0, 0.0});
   const auto add = [&p](double z, double r, const toolpath::ToolSection& s) {
     p.stations.push_back({z, r});
@@ -342,11 +343,16 @@ Profile tool_profile(const toolpath::Tool& tool, const PreviewOptions& options) 
   };
   for (const toolpath::ToolSection& s : toolpath::envelope(tool)) {
     if (s.part == toolpath::ToolPart::End) {
-      const double theta_end = std::acos(std::clamp(1.0 - s.z_end_mm / R, -1.0, 1.0));
-      const int n = std::max(1, static_cast<int>(std::ceil(options.ball_intervals * theta_end / (kPi / 2) - 1e-9)));
-      for (int k = 1; k <= n; ++k) {
-        const double theta = theta_end * k / n;
-        add(R * (1.0 - std::cos(theta)), R * std::sin(theta), s);
+      // The flat bottom disc, then the corner: the circle of radius r about (z r, radius R - r) from the bottom up
+      // to the section's top (the ball's sphere, the bull's torus; none for a flat end).
+      if (bottom > 0.0) add(0.0, bottom, s);
+      if (corner > 0.0) {
+        const double theta_end = std::acos(std::clamp(1.0 - s.z_end_mm / corner, -1.0, 1.0));
+        const int n = std::max(1, static_cast<int>(std::ceil(options.ball_intervals * theta_end / (kPi / 2) - 1e-9)));
+        for (int k = 1; k <= n; ++k) {
+          const double theta = theta_end * k / n;
+          add(corner * (1.0 - std::cos(theta)), bottom + corner * std::sin(theta), s);
+        }
       }
       continue;
     }
@@ -396,7 +402,7 @@ vtkSmartPointer<vtkPolyData> tool_polydata(const toolpath::Tool& tool, const too
     const Eigen::Vector3d helper = std::abs(a.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
     const Eigen::Vector3d u = (helper - helper.dot(a) * a).normalized();
     const Eigen::Vector3d v = a.cross(u);
-    const Eigen::Vector3d tip = pose.center_mm - tool.radius_mm * a;
+    const Eigen::Vector3d tip = pose.center_mm - toolpath::corner_radius_of(tool) * a;
 
     std::vector<vtkIdType> first(profile.stations.size());
     for (std::size_t k = 0; k < profile.stations.size(); ++k) {

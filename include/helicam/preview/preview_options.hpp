@@ -11,7 +11,7 @@ struct PreviewOptions {
   double display_axis_step_rad = 0.05;
   /// Facets around the tool axis of the tool's surface of revolution [-], >= 3.
   int tool_segments = 48;
-  /// Latitude intervals of a full quarter of the ball (tip to equator) [-], >= 1.
+  /// Latitude intervals of a full quarter of the ball or of a bull nose's corner (tip to equator) [-], >= 1.
   int ball_intervals = 12;
   /// Binary (appended, zlib-compressed) data when true; ASCII data, readable in a text editor, when false.
   bool binary = true;

@@ -1,10 +1,11 @@
 #pragma once
 /// \file The tool's shape at chosen poses as a VTK XML PolyData surface (.vtp): the surface of revolution of
-/// toolpath::envelope() (ball, flutes, neck, shank, holder pieces, with the shoulders between them and a cap
-/// on top), its tip at centre - R axis, its axis along the pose's axis. Part frame, mm.
+/// toolpath::envelope() (the end: a ball, or a flat bottom disc with a bull nose's torus corner; flutes, neck, shank,
+/// holder pieces, with the shoulders between them and a cap on top), its tip at centre - r axis (r:
+/// toolpath::corner_radius_of, R for a ball), its axis along the pose's axis. Part frame, mm.
 ///
 /// Cell data (one per triangle):
-///   "tool_part"    (Int32) toolpath::ToolPart: 0 ball, 1 flute, 2 neck, 3 shank, 4 holder
+///   "tool_part"    (Int32) toolpath::ToolPart: 0 end, 1 flute, 2 neck, 3 shank, 4 holder
 ///   "holder_index" (Int32) index in Tool::holder for holder cells, else -1
 ///   "pose"         (Int64) the toolpath pose the copy stands at
 

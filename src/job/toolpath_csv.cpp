@@ -60,6 +60,14 @@ std::string toolpath_csv(const toolpath::Toolpath& path, const ToolpathOrigin& o
       throw core::InvalidInput({{"", field, 0, 0, *name, std::string(kNameRule) + " (it goes into the toolpath file)"}});
     }
   }
+  if (origin.tool_shape && origin.tool_shape->radius_mm != path.ball_radius_mm) {
+    // The file gives the tool one radius, ball_radius_mm: a corner radius read back against another would change
+    // the tool.
+    throw core::InvalidInput({{"", "radius_mm", 0, 0, core::format_number(origin.tool_shape->radius_mm),
+                               fmt::format("the tool's radius must be the toolpath's ball_radius_mm = {}, the tool "
+                                           "radius the poses were planned for",
+                                           core::format_number(path.ball_radius_mm))}});
+  }
   std::string out = fmt::format("# helicam toolpath, ball_radius_mm={}, operation={}, part={}, tool={}",
                                 path.ball_radius_mm, origin.operation, origin.part, origin.tool);
   if (!origin.job.empty()) out += ", job=" + escaped(origin.job);
@@ -87,6 +95,9 @@ std::string toolpath_csv(const toolpath::Toolpath& path, const ToolpathOrigin& o
                        "shank_radius_mm={}, shank_length_mm={}, holder={}",
                        t->flute_length_mm, t->taper_angle_rad, t->neck_radius_mm, t->neck_length_mm, t->shank_radius_mm,
                        t->shank_length_mm, holder_text(t->holder));
+    // A ball's file stays as before the shapes: shape and corner radius only for the other ends.
+    if (t->shape != toolpath::ToolShape::Ball) out += ", shape=" + toolpath::shape_name(t->shape);
+    if (t->shape == toolpath::ToolShape::Bull) out += fmt::format(", corner_radius_mm={}", t->corner_radius_mm);
   }
   out += "\n";
   out += kColumnHeader;
@@ -247,7 +258,7 @@ void read_header(const std::string& line, const std::string& file, toolpath::Too
       "ball_radius_mm", "operation", "part", "tool", "job", "feed_mm_per_min", "rapid_mm_per_min", "spindle_rpm",
       "tool_number", "post_tolerance_mm", "path_tolerance_mm", "tolerances", "header_part", "setup", "tool_text",
       "stock", "tool_list", "flute_length_mm", "taper_angle_rad", "neck_radius_mm",
-      "neck_length_mm", "shank_radius_mm", "shank_length_mm", "holder"};
+      "neck_length_mm", "shank_radius_mm", "shank_length_mm", "holder", "shape", "corner_radius_mm"};
   while (std::getline(fields, field, ',')) {
     const auto eq = field.find('=');
     std::string key = field.substr(0, eq == std::string::npos ? field.size() : eq);
@@ -305,8 +316,14 @@ void read_header(const std::string& line, const std::string& file, toolpath::Too
     else if (key == "neck_length_mm") length(shape.neck_length_mm);
     else if (key == "shank_radius_mm") length(shape.shank_radius_mm);
     else if (key == "shank_length_mm") length(shape.shank_length_mm);
+    else if (key == "corner_radius_mm") length(shape.corner_radius_mm);
     else if (key == "holder") {
       shape.holder = holder_of(value, file);
+      has_shape = true;
+    } else if (key == "shape") {
+      const std::optional<toolpath::ToolShape> named = toolpath::shape_named(value);
+      if (!named) malformed(file, 1, fmt::format("shape = \"{}\"; allowed: ball, flat, bull", value));
+      shape.shape = *named;
       has_shape = true;
     }
   }

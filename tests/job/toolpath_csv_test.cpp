@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "helicam/core/error.hpp"
@@ -127,6 +128,104 @@ TEST(ToolpathCsv, ReadingStopsAtThePoseBound) {
     EXPECT_EQ(e.diagnostics().front().key, "max_poses");
     EXPECT_EQ(e.diagnostics().front().line, 4);
   }
+}
+
+/// full_origin() with a flat end mill, or a bull nose of corner radius 0.25 mm.
+ToolpathOrigin origin_with(toolpath::ToolShape shape) {
+  ToolpathOrigin o = full_origin();
+  o.tool_shape->shape = shape;
+  if (shape == toolpath::ToolShape::Bull) o.tool_shape->corner_radius_mm = 0.25;
+  return o;
+}
+
+/// The message of the problem reading `text` raises (line 1), empty when it reads.
+std::string header_problem(const std::string& text) {
+  try {
+    (void)parse_toolpath_csv(text, "t.csv");
+  } catch (const core::InvalidInput& e) {
+    EXPECT_EQ(e.diagnostics().front().line, 1);
+    return e.diagnostics().front().message;
+  }
+  return "";
+}
+
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  text.replace(text.find(from), from.size(), to);
+  return text;
+}
+
+TEST(ToolpathCsv, FlatAndBullToolsReadBackAndABallsFileIsAsBefore) {
+  const std::string ball = toolpath_csv(two_poses(), full_origin());
+  EXPECT_EQ(ball.find("shape="), std::string::npos);
+  EXPECT_EQ(ball.find("corner_radius_mm="), std::string::npos);
+  const std::string flat = toolpath_csv(two_poses(), origin_with(toolpath::ToolShape::Flat));
+  const std::string bull = toolpath_csv(two_poses(), origin_with(toolpath::ToolShape::Bull));
+  // The same file with the shape (and the bull's corner radius) at the end of the first line.
+  EXPECT_EQ(flat, replaced(ball, "\npose,move,", ", shape=flat\npose,move,"));
+  EXPECT_EQ(bull, replaced(ball, "\npose,move,", ", shape=bull, corner_radius_mm=0.25\npose,move,"));
+  for (const auto& [text, shape, corner] : {std::tuple{flat, toolpath::ToolShape::Flat, 0.0},
+                                            std::tuple{bull, toolpath::ToolShape::Bull, 0.25}}) {
+    ToolpathOrigin read;
+    const toolpath::Toolpath back = parse_toolpath_csv(text, "t.csv", &read);
+    EXPECT_EQ(back.ball_radius_mm, 0.75);
+    ASSERT_TRUE(read.tool_shape);
+    EXPECT_EQ(read.tool_shape->shape, shape);
+    EXPECT_EQ(read.tool_shape->corner_radius_mm, corner);
+    EXPECT_EQ(read.tool_shape->radius_mm, 0.75);
+    EXPECT_EQ(read.tool_shape->flute_length_mm, 2.5);
+    EXPECT_EQ(toolpath_csv(back, read), text);  // and writes back the same
+  }
+  ToolpathOrigin read;
+  (void)parse_toolpath_csv(ball, "t.csv", &read);
+  EXPECT_EQ(read.tool_shape->shape, toolpath::ToolShape::Ball);
+  EXPECT_EQ(read.tool_shape->corner_radius_mm, 0.0);
+}
+
+TEST(ToolpathCsv, BadShapesAreRefusedNamingTheField) {
+  const std::string ball = toolpath_csv(two_poses(), full_origin());
+  const std::string bull = toolpath_csv(two_poses(), origin_with(toolpath::ToolShape::Bull));
+  const auto at_end = [&](const std::string& text, const std::string& fields) {
+    return replaced(text, "\npose,move,", fields + "\npose,move,");
+  };
+  EXPECT_NE(header_problem(at_end(ball, ", shape=round")).find("shape = \"round\"; allowed: ball, flat, bull"),
+            std::string::npos);
+  EXPECT_NE(header_problem(at_end(ball, ", shape=")).find("allowed: ball, flat, bull"), std::string::npos);
+  EXPECT_NE(header_problem(at_end(ball, ", corner_radius_mm=0.25")).find("only a bull nose has a corner radius"),
+            std::string::npos);
+  EXPECT_NE(header_problem(at_end(ball, ", shape=flat, corner_radius_mm=0.25")).find("only a bull nose"),
+            std::string::npos);
+  EXPECT_NE(header_problem(at_end(ball, ", shape=bull")).find("corner radius must be > 0 and < radius_mm = 0.75"),
+            std::string::npos);
+  EXPECT_NE(header_problem(replaced(bull, "corner_radius_mm=0.25", "corner_radius_mm=0.75")).find("< radius_mm = 0.75"),
+            std::string::npos);
+  EXPECT_NE(header_problem(replaced(bull, "corner_radius_mm=0.25", "corner_radius_mm=1e308")).find("out of range"),
+            std::string::npos);
+  EXPECT_NE(header_problem(replaced(bull, "corner_radius_mm=0.25", "corner_radius_mm=nan")).find("finite"),
+            std::string::npos);
+  EXPECT_NE(header_problem(at_end(bull, ", shape=flat")).find("given twice"), std::string::npos);
+  // A tool whose radius is not the path's: the file could not give it back.
+  ToolpathOrigin other = origin_with(toolpath::ToolShape::Bull);
+  other.tool_shape->radius_mm = 1.0;
+  try {
+    (void)toolpath_csv(two_poses(), other);
+    ADD_FAILURE();
+  } catch (const core::InvalidInput& e) {
+    EXPECT_EQ(e.diagnostics().front().key, "radius_mm");
+    EXPECT_NE(e.diagnostics().front().message.find("ball_radius_mm = 0.75"), std::string::npos);
+  }
+}
+
+TEST(ToolpathCsv, TheProgramHeaderNamesTheShapeWithoutAToolText) {
+  const auto tool_line = [](const ToolpathOrigin& o) { return program_header(o, 0.75, "0").tool; };
+  EXPECT_EQ(tool_line(full_origin()), "ball_075 (ball R 0.75 mm)");
+  ToolpathOrigin old = full_origin();  // an older file: no shape
+  old.tool_shape.reset();
+  EXPECT_EQ(tool_line(old), "ball_075 (ball R 0.75 mm)");
+  EXPECT_EQ(tool_line(origin_with(toolpath::ToolShape::Flat)), "ball_075 (flat R 0.75 mm)");
+  EXPECT_EQ(tool_line(origin_with(toolpath::ToolShape::Bull)), "ball_075 (bull R 0.75 mm, corner r 0.25 mm)");
+  ToolpathOrigin given = origin_with(toolpath::ToolShape::Bull);
+  given.tool_text = "T1 b: bull nose end mill";
+  EXPECT_EQ(tool_line(given), "T1 b: bull nose end mill");
 }
 
 }  // namespace

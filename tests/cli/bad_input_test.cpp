@@ -93,6 +93,13 @@ const std::map<std::string, std::vector<std::string>> kExpected = {
     {"tool_radius_zero.toml", {"tool[0].radius_mm = 0.0", "> 0 mm"}},
     {"tool_radius_string.toml", {"tool[0].radius_mm = \"3\"", "must be a number"}},
     {"tool_name_duplicate.toml", {"tool[1].name = \"ball3\"", "unique"}},
+    {"tool_shape_unknown.toml", {":11:9: tool[0].shape = \"round\"", "\"ball\", \"flat\", \"bull\""}},
+    {"tool_bull_without_corner_radius.toml", {":8: tool[0].corner_radius_mm: missing", "corner radius of a bull nose"}},
+    {"tool_corner_radius_on_flat.toml", {":12:20: tool[0].corner_radius_mm = 0.5", "applies only with shape = \"bull\""}},
+    {"tool_corner_radius_not_below_radius.toml", {":12:20: tool[0].corner_radius_mm = 3.0", "< radius_mm = 3"}},
+    {"tool_taper_on_flat.toml", {":12:19: tool[0].taper_angle_deg = 5", "only a ball end mill can be tapered"}},
+    {"operation_flat_tool.toml",
+     {":16:8: operation[0].tool = \"flat3\"", "tool \"flat3\" has shape = \"flat\"", "shape = \"ball\""}},
     {"scallop_nan.toml", {"operation[0].scallop_mm = nan"}},
     {"scallop_tiny.toml", {"operation[0].scallop_mm = 1e-12", ">= 1e-06 mm"}},
     {"gouge_tolerance_tiny.toml", {"operation[0].gouge_tolerance_mm = 1e-10", ">= 1e-06 mm"}},
@@ -170,6 +177,10 @@ const std::map<std::string, std::vector<std::string>> kExpected = {
     {"toolpaths/pose_gap.csv", {":5:", "pose 3 where pose 2 was expected"}},
     {"toolpaths/pose_repeated.csv", {":5:", "pose 1 where pose 2 was expected"}},
     {"toolpaths/line_too_long.csv", {":5:", "longer than 8192 characters"}},
+    {"toolpaths/shape_unknown.csv", {":1:", "shape = \"round\"; allowed: ball, flat, bull"}},
+    {"toolpaths/corner_radius_on_ball.csv", {":1:", "only a bull nose has a corner radius"}},
+    {"toolpaths/corner_radius_not_below_radius.csv", {":1:", "< radius_mm = 0.5"}},
+    {"toolpaths/shape_flat_not_postable.csv", {":1: shape = flat", "for a ball end mill only"}},
 };
 
 /// The file a job's error is in when it is not the job itself.

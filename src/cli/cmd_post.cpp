@@ -65,13 +65,6 @@ int run_post(const PostOptions& options) {
 
   job::ToolpathOrigin origin;
   const toolpath::Toolpath path = job::read_toolpath_csv(options.toolpath_file, &origin, options.max_poses);
-  if (origin.tool_shape && origin.tool_shape->shape != toolpath::ToolShape::Ball) {
-    // The post places the tip R below each pose's centre (post::MoveList): right for a ball only.
-    throw core::InvalidInput(
-        {{options.toolpath_file, "shape", 1, 0, toolpath::shape_name(origin.tool_shape->shape),
-          "the post converts the poses' centres to tool tips for a ball end mill only (tip = centre - ball_radius_mm "
-          "* axis): allowed: a toolpath for a tool with shape = \"ball\""}});
-  }
   post::Machine machine;
   try {
     machine = job::load_machine(options.machine, std::filesystem::current_path());

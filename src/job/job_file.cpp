@@ -34,7 +34,14 @@ const std::vector<std::string> kDesignKeys = {"U", "z_E", "z_O", "lambda", "h_mm
 const std::vector<std::string> kToolKeys = {"name", "shape", "radius_mm", "corner_radius_mm", "flute_length_mm",
                                             "taper_angle_deg", "neck_radius_mm", "neck_length_mm", "shank_radius_mm",
                                             "shank_length_mm", "holder"};
-const std::vector<std::string> kOperationKeys = {"name", "part", "tool", "strategy", "ordering", "flanks", "scallop_mm", "chord_tolerance_mm",
+// The keys only a finishing operation reads, and only a roughing.
+const std::vector<std::string> kFinishKeys = {"strategy", "ordering", "flanks", "scallop_mm", "pencil_passes", "r_min_mm",
+    "r_max_mm", "axis", "lead_deg", "tilt_deg", "max_axis_step_deg", "rapids", "clearance_mm", "retract_mm",
+    "lead_radius_mm", "on_gouge", "verify", "verify_cell_mm", "verify_allowance_mm"};
+const std::vector<std::string> kRoughKeys = {"stepdown_mm", "stepover_mm", "stepover_fraction", "stock_to_leave_mm",
+                                             "entry_clearance_mm"};
+const std::vector<std::string> kOperationKeys = {"name", "kind", "part", "tool", "stepdown_mm", "stepover_mm",
+    "stepover_fraction", "stock_to_leave_mm", "entry_clearance_mm", "strategy", "ordering", "flanks", "scallop_mm", "chord_tolerance_mm",
     "pencil_passes", "r_min_mm", "r_max_mm", "axis", "lead_deg", "tilt_deg", "max_axis_step_deg",
     "rapids", "clearance_mm", "retract_mm", "lead_radius_mm", "feed_mm_per_min",
     "rapid_mm_per_min", "on_gouge", "gouge_tolerance_mm", "body_clearance_mm", "verify",
@@ -280,6 +287,34 @@ void read_plan_keys(TableReader& t, const toml::table& table, const Job& job, Op
                                     .value_or(plan.linking.lead_radius_mm);
 }
 
+/// A roughing's keys of an [[operation]] (toolpath/rough.hpp), and its check: against the design offset by the stock
+/// to leave, with a gouge tolerance and motion sampling fit for a roughing (the keys a finishing reads are refused).
+void read_rough_keys(TableReader& t, const toml::table& table, Operation& op) {
+  for (const std::string& key : kFinishKeys) {
+    if (table.get(key)) t.reject(key.c_str(), "applies only with kind = \"finish\"");
+  }
+  toolpath::RoughOptions& r = op.rough;
+  r.stepdown_mm = t.number_in("stepdown_mm", "the largest depth of a layer", toolpath::kMinTolerance_mm,
+                              kMaxDriveLength_mm, "mm")
+                      .value_or(r.stepdown_mm);
+  r.stepover_mm =
+      t.number_in("stepover_mm", "the largest distance between rings (0: stepover_fraction)", 0.0, kMaxToolLength_mm, "mm")
+          .value_or(r.stepover_mm);
+  r.stepover_fraction = t.number_in("stepover_fraction", "the ring spacing as a fraction of the tool diameter",
+                                    toolpath::kMinTolerance_mm, 1.0, "")
+                            .value_or(r.stepover_fraction);
+  r.stock_to_leave_mm = t.number_in("stock_to_leave_mm", "the material left above the design", 0.0,
+                                    kMaxStockAllowance_mm, "mm")
+                            .value_or(r.stock_to_leave_mm);
+  r.chord_tolerance_mm = t.number_in("chord_tolerance_mm", "the height error of the ring pieces",
+                                     toolpath::kMinTolerance_mm, kMaxPostTolerance_mm, "mm")
+                             .value_or(kDefaultRoughChordTolerance_mm);
+  r.entry_clearance_mm = t.number_in("entry_clearance_mm", "the first ramp's height above the blank",
+                                     toolpath::kMinTolerance_mm, kMaxTravel_mm, "mm")
+                             .value_or(r.entry_clearance_mm);
+  op.check.stock_to_leave_mm = r.stock_to_leave_mm;
+}
+
 /// The operation's machine: a shipped name, or a .toml file relative to the job file. `index`: the operation's
 /// place among the [[operation]] tables.
 void read_machine_key(TableReader& t, const toml::table& table, const std::string& source, std::size_t index,
@@ -385,14 +420,27 @@ std::vector<Operation> read_operations(const toml::array* tables, const Job& job
       for (const NamedTool& candidate : job.tools) names += (names.empty() ? "\"" : ", \"") + candidate.name + "\"";
       t.reject("tool", fmt::format("no [[tool]] has this name; the job's tools: {}", names.empty() ? "none" : names));
     }
-    // Every operation kind finishes with ball contacts (toolpath::plan_finishing): a flat or bull end is refused.
+    if (const auto kind = t.choice("kind", {"finish", "rough"})) {
+      op.kind = *kind == "rough" ? OperationKind::Rough : OperationKind::Finish;
+    }
+    const bool finish = op.kind == OperationKind::Finish;
+    // A finishing plans ball contacts (toolpath::plan_finishing): a flat or bull end is refused; a roughing takes any.
     const bool ball = tool && tool->tool.shape == toolpath::ToolShape::Ball;
-    if (tool && !ball) {
-      t.reject("tool", fmt::format("tool \"{}\" has shape = \"{}\"; the operations (strategy \"helix\" or \"radial\") "
-                                   "plan ball contacts: allowed: a [[tool]] with shape = \"ball\"",
+    if (finish && tool && !ball) {
+      t.reject("tool", fmt::format("tool \"{}\" has shape = \"{}\"; a finishing operation (strategy \"helix\" or "
+                                   "\"radial\") plans ball contacts: allowed: a [[tool]] with shape = \"ball\", or "
+                                   "kind = \"rough\"",
                                    tool->name, toolpath::shape_name(tool->tool.shape)));
     }
-    read_plan_keys(t, *table, job, op);
+    if (finish) {
+      for (const std::string& key : kRoughKeys) {
+        if (table->get(key)) t.reject(key.c_str(), "applies only with kind = \"rough\"");
+      }
+      read_plan_keys(t, *table, job, op);
+    } else {
+      read_rough_keys(t, *table, op);
+      op.check.gouge_tolerance_mm = kDefaultRoughGougeTolerance_mm;
+    }
     op.feed_mm_per_min = t.number_in("feed_mm_per_min", "the cutting feed", kMinFeed_mm_per_min, kMaxFeed_mm_per_min,
                                      "mm/min")
                              .value_or(op.feed_mm_per_min);
@@ -405,6 +453,7 @@ std::vector<Operation> read_operations(const toml::array* tables, const Job& job
                                         : collision::ResponseKind::Retract;
     }
     op.check.gouge_tolerance_mm = t.number("gouge_tolerance_mm", "mm").value_or(op.check.gouge_tolerance_mm);
+    if (!finish) op.check.motion_miss_mm = op.check.gouge_tolerance_mm;  // a flat end's samples 2 tolerances apart
     if (ball && table->get("gouge_tolerance_mm") && std::isfinite(op.check.gouge_tolerance_mm) &&
         !(op.check.gouge_tolerance_mm < tool->tool.radius_mm)) {
       t.reject("gouge_tolerance_mm", fmt::format("must be below the ball radius {} mm of tool \"{}\"",
@@ -425,7 +474,7 @@ std::vector<Operation> read_operations(const toml::array* tables, const Job& job
     // Default: the tool's place among the [[tool]] tables, so that each tool has its own T number.
     const int default_number = tool ? static_cast<int>(tool - job.tools.data()) + 1 : op.tool_number;
     op.tool_number = t.integer_in("tool_number", "the T and H number", 1, kMaxToolNumber).value_or(default_number);
-    read_verify_keys(t, *table, job, op);
+    if (finish) read_verify_keys(t, *table, job, op);
     std::vector<Diagnostic> check_problems = collision::validate(op.check);
     for (auto& d : check_problems) {
       if (d.key == "clearance_mm") d.key = "body_clearance_mm";
@@ -440,7 +489,7 @@ std::vector<Operation> read_operations(const toml::array* tables, const Job& job
                                             other.name, op.tool_number, other.tool));
       }
     }
-    if (ball) check_against_part(t, *table, job, op, *tool);
+    if (finish && ball) check_against_part(t, *table, job, op, *tool);
     ops.push_back(std::move(op));
   }
   return ops;
@@ -681,6 +730,16 @@ Job parse_job(std::string_view text, const std::string& source, const std::vecto
   if (result.design && !parts_reader.any_problem()) {
     job.operations = read_operations(root["operation"].as_array(), job, text, source, problems);
     job.stocks = read_stocks(root["stock"].as_array(), job, text, source, problems);
+    const toml::array* op_tables = root["operation"].as_array();
+    for (std::size_t i = 0; i < job.operations.size(); ++i) {
+      const Operation& op = job.operations[i];
+      if (op.kind != OperationKind::Rough || job.stock_of(op.part)) continue;
+      const toml::table* table = op_tables ? (*op_tables)[i].as_table() : nullptr;
+      problems.push_back(file_problem(source, fmt::format("operation[{}].part", i), table ? table->get("part") : nullptr,
+                                      fmt::format("a roughing starts from its part's blank: add a [[stock]] with part = "
+                                                  "\"{}\"",
+                                                  surface::part_name(op.part))));
+    }
   }
   if (!problems.empty() || !result.design) {
     for (Diagnostic& d : problems) {  // a value that came from the command line says so

@@ -314,9 +314,15 @@ class Steps {
   int number_ = 0;
 };
 
+/// Whether the run simulates the operation's cut: a finishing with verify = true, or every finishing under
+/// helicam verify. (A roughing is checked against its target exactly; its material simulation is not implemented.)
+bool simulated(const Operation& op, const RunOptions& options) {
+  return op.kind == OperationKind::Finish && (options.verify_all || op.verify);
+}
+
 /// The steps of one operation: plan, check, and (when posted) post and simulate.
 int operation_steps(const Operation& op, const RunOptions& options) {
-  return 2 + (options.post ? 1 : 0) + (options.post && (options.verify_all || op.verify) ? 1 : 0);
+  return 2 + (options.post ? 1 : 0) + (options.post && simulated(op, options) ? 1 : 0);
 }
 
 /// Plans a finishing operation and checks it with its gouge response; false (s.error set) when nothing was planned.
@@ -395,6 +401,10 @@ OperationSummary run_operation(const Job& job, const Operation& op, Checkers& ch
   const toolpath::Tool& tool = job.tool_of(op);
   const collision::GougeChecker& checker = checkers.of(op.part);
 
+  if (op.kind == OperationKind::Rough && options.verify_all) {
+    s.findings.push_back("not simulated: the material simulation of a roughing is not implemented yet; its gouges are "
+                         "checked against the design offset by stock_to_leave_mm exactly");
+  }
   collision::ResponseResult checked;
   const bool planned = op.kind == OperationKind::Rough
                            ? plan_roughing(job, op, checker, tool, execution, steps, s, checked)
@@ -436,7 +446,7 @@ OperationSummary run_operation(const Job& job, const Operation& op, Checkers& ch
     try {
       steps.begin("post " + op.name);
       const post::MachineProgram program = post_operation(job, op, path, options.version, sheet, s, staging);
-      if (options.verify_all || op.verify) {
+      if (simulated(op, options)) {
         steps.begin("simulate " + op.name);
         simulate(op, tool, checker.part(), program, execution, s, staging, sheet);
       }

@@ -68,6 +68,15 @@ std::string toolpath_csv(const toolpath::Toolpath& path, const ToolpathOrigin& o
                                            "radius the poses were planned for",
                                            core::format_number(path.ball_radius_mm))}});
   }
+  if (origin.tool_shape && (origin.tool_shape->shape != path.shape ||
+                            toolpath::corner_radius_of(*origin.tool_shape) != toolpath::cl_height_mm(path))) {
+    // The file names the end once, with the tool: the path must be planned for that end.
+    throw core::InvalidInput({{"", "shape", 0, 0, toolpath::shape_name(origin.tool_shape->shape),
+                               fmt::format("the tool's end must be the one the toolpath was planned for ({}, CL point {} "
+                                           "above the tip)",
+                                           toolpath::shape_name(path.shape),
+                                           core::format_number(toolpath::cl_height_mm(path)))}});
+  }
   std::string out = fmt::format("# helicam toolpath, ball_radius_mm={}, operation={}, part={}, tool={}",
                                 path.ball_radius_mm, origin.operation, origin.part, origin.tool);
   if (!origin.job.empty()) out += ", job=" + escaped(origin.job);
@@ -333,6 +342,8 @@ void read_header(const std::string& line, const std::string& file, toolpath::Too
     const std::vector<core::Diagnostic> problems = toolpath::validate(shape);
     if (!problems.empty()) malformed(file, 1, "the tool's shape: " + core::format(problems.front()));
     meta.tool_shape = shape;
+    path.shape = shape.shape;  // the end the poses are planned for: the post places the tip at its CL height
+    path.corner_radius_mm = shape.shape == toolpath::ToolShape::Bull ? shape.corner_radius_mm : 0.0;
   }
 }
 

@@ -180,7 +180,6 @@ const std::map<std::string, std::vector<std::string>> kExpected = {
     {"toolpaths/shape_unknown.csv", {":1:", "shape = \"round\"; allowed: ball, flat, bull"}},
     {"toolpaths/corner_radius_on_ball.csv", {":1:", "only a bull nose has a corner radius"}},
     {"toolpaths/corner_radius_not_below_radius.csv", {":1:", "< radius_mm = 0.5"}},
-    {"toolpaths/shape_flat_not_postable.csv", {":1: shape = flat", "for a ball end mill only"}},
 };
 
 /// The file a job's error is in when it is not the job itself.

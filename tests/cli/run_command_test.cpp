@@ -358,3 +358,72 @@ TEST(RunCommand, TheJobsStockShowsInTheHeaderTheReportTheSheetAndThePreview) {
 }
 
 }  // namespace
+
+namespace {
+
+/// The lowest Z word of a program (the tip height in the part frame on the 4-axis machine: Z along the part axis).
+double lowest_z(const std::string& gcode) {
+  double low = 1e300;
+  std::istringstream in(gcode);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '(' || line[0] == ';') continue;
+    const auto z = line.find('Z');
+    if (z != std::string::npos) low = std::min(low, std::stod(line.substr(z + 1)));
+  }
+  return low;
+}
+
+TEST(RunCommand, RoughingFromTheBlankWithFlatAndBullEndsPostsProgramsThatStayOnTheTarget) {
+  const fs::path out = fresh_dir("run", "rough");
+  const auto r = run_command(kExe + " run tests/data/rough-small.toml --out " + out.string(), kSource);
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const auto report = nlohmann::json::parse(slurp(out / "report.json"));
+  ASSERT_EQ(report["operations"].size(), 2u);
+  for (const auto& op : report["operations"]) {
+    EXPECT_TRUE(op["ok"].get<bool>()) << op.dump();
+    EXPECT_EQ(op["kind"], "rough");
+    EXPECT_GE(op["layers"].get<int>(), 3);
+    EXPECT_GE(op["rings"].get<int>(), 8);
+    EXPECT_EQ(op["stock_to_leave_mm"].get<double>(), 0.2);
+    EXPECT_EQ(op["gouge_events"].get<int>(), 0);
+    EXPECT_EQ(op["verified"].get<bool>(), false);
+  }
+  // The tips never go below the target: the design's roots (z = 0) plus the stock to leave, less the gouge tolerance.
+  for (const char* program : {"cam_rough.ngc", "gear_rough.ngc"}) {
+    const std::string g = slurp(out / program);
+    EXPECT_GE(lowest_z(g), 0.2 - 0.01) << program;
+    EXPECT_LT(lowest_z(g), 3.0) << program;  // deep into the face from the blank's top at z = 7 (a V's bottom is out of reach)
+  }
+  EXPECT_NE(slurp(out / "cam_rough.ngc").find("(tool: T1 flat4: flat end mill R 2 mm"), std::string::npos);
+  EXPECT_NE(slurp(out / "gear_rough.ngc").find("(tool: T2 bull2: bull nose end mill R 1 mm, corner r 0.25 mm"),
+            std::string::npos);
+  // LinuxCNC's interpreter reads both, and helicam post of each toolpath file gives the same program byte for byte
+  // (the file names the tool's end, from which the post places the tips).
+  const fs::path scratch = fresh_dir("run", "rough-rs274");
+  fs::create_directories(scratch);
+  for (const std::string name : {"cam_rough", "gear_rough"}) {
+    const auto rs = run_command("rs274 -t " + (out / "tool.tbl").string() + " -g " + (out / (name + ".ngc")).string() +
+                                " canon.txt", scratch);
+    EXPECT_EQ(rs.exit_code, 0) << name << rs.err;
+    EXPECT_EQ(rs.err.find("rror"), std::string::npos) << name << rs.err;
+    EXPECT_NE(slurp(scratch / "canon.txt").find("STRAIGHT_FEED"), std::string::npos) << name;
+    const fs::path again = scratch / (name + ".ngc");
+    const auto p = run_command(kExe + " post " + (out / (name + ".toolpath.csv")).string() +
+                                   " --machine linuxcnc-xyzc --out " + again.string(), kSource);
+    ASSERT_EQ(p.exit_code, 0) << p.err;
+    EXPECT_TRUE(slurp(again) == slurp(out / (name + ".ngc"))) << name;
+  }
+  // helicam verify says that it does not simulate a roughing (and still passes: its check is exact).
+  const fs::path verified = fresh_dir("run", "rough-verify");
+  const auto v = run_command(kExe + " verify tests/data/rough-small.toml --out " + verified.string(), kSource);
+  EXPECT_EQ(v.exit_code, 0) << v.out << v.err;
+  const auto vr = nlohmann::json::parse(slurp(verified / "report.json"));
+  EXPECT_NE(vr["operations"][0]["findings"].dump().find("not simulated"), std::string::npos);
+  EXPECT_TRUE(vr["operations"][0]["simulated_max_gouge_mm"].is_null());
+  fs::remove_all(out);
+  fs::remove_all(scratch);
+  fs::remove_all(verified);
+}
+
+}  // namespace

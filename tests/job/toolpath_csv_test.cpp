@@ -154,12 +154,24 @@ std::string replaced(std::string text, const std::string& from, const std::strin
   return text;
 }
 
+/// two_poses() planned for a flat end, or for a bull nose of corner 0.25 mm.
+toolpath::Toolpath planned_for(toolpath::ToolShape shape) {
+  toolpath::Toolpath p = two_poses();
+  p.shape = shape;
+  p.corner_radius_mm = shape == toolpath::ToolShape::Bull ? 0.25 : 0.0;
+  return p;
+}
+
 TEST(ToolpathCsv, FlatAndBullToolsReadBackAndABallsFileIsAsBefore) {
   const std::string ball = toolpath_csv(two_poses(), full_origin());
   EXPECT_EQ(ball.find("shape="), std::string::npos);
   EXPECT_EQ(ball.find("corner_radius_mm="), std::string::npos);
-  const std::string flat = toolpath_csv(two_poses(), origin_with(toolpath::ToolShape::Flat));
-  const std::string bull = toolpath_csv(two_poses(), origin_with(toolpath::ToolShape::Bull));
+  const std::string flat = toolpath_csv(planned_for(toolpath::ToolShape::Flat), origin_with(toolpath::ToolShape::Flat));
+  const std::string bull = toolpath_csv(planned_for(toolpath::ToolShape::Bull), origin_with(toolpath::ToolShape::Bull));
+  // A path planned for one end is not written with another tool's.
+  EXPECT_THROW((void)toolpath_csv(two_poses(), origin_with(toolpath::ToolShape::Flat)), core::InvalidInput);
+  EXPECT_THROW((void)toolpath_csv(planned_for(toolpath::ToolShape::Flat), origin_with(toolpath::ToolShape::Bull)),
+               core::InvalidInput);
   // The same file with the shape (and the bull's corner radius) at the end of the first line.
   EXPECT_EQ(flat, replaced(ball, "\npose,move,", ", shape=flat\npose,move,"));
   EXPECT_EQ(bull, replaced(ball, "\npose,move,", ", shape=bull, corner_radius_mm=0.25\npose,move,"));
@@ -173,6 +185,8 @@ TEST(ToolpathCsv, FlatAndBullToolsReadBackAndABallsFileIsAsBefore) {
     EXPECT_EQ(read.tool_shape->corner_radius_mm, corner);
     EXPECT_EQ(read.tool_shape->radius_mm, 0.75);
     EXPECT_EQ(read.tool_shape->flute_length_mm, 2.5);
+    EXPECT_EQ(back.shape, shape);  // the path knows its end: the post places the tips from it
+    EXPECT_EQ(toolpath::cl_height_mm(back), corner);
     EXPECT_EQ(toolpath_csv(back, read), text);  // and writes back the same
   }
   ToolpathOrigin read;
@@ -183,7 +197,7 @@ TEST(ToolpathCsv, FlatAndBullToolsReadBackAndABallsFileIsAsBefore) {
 
 TEST(ToolpathCsv, BadShapesAreRefusedNamingTheField) {
   const std::string ball = toolpath_csv(two_poses(), full_origin());
-  const std::string bull = toolpath_csv(two_poses(), origin_with(toolpath::ToolShape::Bull));
+  const std::string bull = toolpath_csv(planned_for(toolpath::ToolShape::Bull), origin_with(toolpath::ToolShape::Bull));
   const auto at_end = [&](const std::string& text, const std::string& fields) {
     return replaced(text, "\npose,move,", fields + "\npose,move,");
   };

@@ -49,6 +49,11 @@ enum class OperationKind {
 /// Name of a kind in job files and reports: "finish", "rough".
 std::string operation_kind_name(OperationKind kind);
 
+/// A roughing's defaults where the job file gives none: the rings' height error, and the check's gouge tolerance
+/// (also its motion miss: a flat end's motion samples lie two of it apart) [mm].
+inline constexpr double kDefaultRoughChordTolerance_mm = 0.005;
+inline constexpr double kDefaultRoughGougeTolerance_mm = 0.01;
+
 /// An operation of table [[operation]].
 struct Operation {
   std::string name;                       ///< unique among the job's operations; names its output files

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <string>
 
 #include "helicam/core/error.hpp"
@@ -323,9 +325,69 @@ TEST(JobFile, OperationsRefuseAToolThatIsNotABall) {
     EXPECT_EQ(d.value, "\"t\"");
     EXPECT_GT(d.line, 0);
     for (const std::string& s : {"tool \"t\" has shape = \"" + name + "\"", std::string("ball contacts"),
-                                 std::string("allowed: a [[tool]] with shape = \"ball\"")}) {
+                                 std::string("allowed: a [[tool]] with shape = \"ball\", or kind = \"rough\"")}) {
       EXPECT_NE(d.message.find(s), std::string::npos) << s << "\n" << d.message;
     }
+  }
+}
+
+const std::string kCamBlank = "[[stock]]\npart = \"wave_generator\"\nkind = \"annulus\"\nr_inner_mm = 28\n"
+                              "r_outer_mm = 47\nz_min_mm = -10\nz_max_mm = 7\n";
+
+/// A roughing of the cam with tool "t" and the extra lines `keys`.
+std::string rough_job(const std::string& tool_keys, const std::string& keys, bool blank = true) {
+  return tool_job(tool_keys) + "[[operation]]\nname = \"r\"\nkind = \"rough\"\npart = \"wave_generator\"\n"
+                               "tool = \"t\"\n" + keys + (blank ? kCamBlank : "");
+}
+
+TEST(JobFile, RoughingOperationsTakeAnyEndAndTheirOwnKeys) {
+  const Job job = parse_job(rough_job("shape = \"flat\"\n", "stepdown_mm = 1.5\nstepover_mm = 2\n"
+                                                              "stock_to_leave_mm = 0.3\nentry_clearance_mm = 2\n"
+                                                              "chord_tolerance_mm = 0.002\n"),
+                            "j.toml");
+  ASSERT_EQ(job.operations.size(), 1u);
+  const Operation& op = job.operations[0];
+  EXPECT_EQ(op.kind, OperationKind::Rough);
+  EXPECT_EQ(op.rough.stepdown_mm, 1.5);
+  EXPECT_EQ(op.rough.stepover_mm, 2.0);
+  EXPECT_EQ(op.rough.stock_to_leave_mm, 0.3);
+  EXPECT_EQ(op.rough.entry_clearance_mm, 2.0);
+  EXPECT_EQ(op.rough.chord_tolerance_mm, 0.002);
+  EXPECT_EQ(op.check.stock_to_leave_mm, 0.3);  // checked against the target
+  EXPECT_EQ(op.check.gouge_tolerance_mm, kDefaultRoughGougeTolerance_mm);
+  EXPECT_EQ(op.machine.name, "linuxcnc-xyzc");  // the tool along the part axis: the 4-axis machine
+  const Job defaults = parse_job(rough_job("shape = \"bull\"\ncorner_radius_mm = 1\n", ""), "j.toml");
+  EXPECT_EQ(defaults.operations[0].rough.chord_tolerance_mm, kDefaultRoughChordTolerance_mm);
+  EXPECT_EQ(defaults.operations[0].rough.stepdown_mm, toolpath::RoughOptions{}.stepdown_mm);
+  EXPECT_EQ(parse_job(kD2 + kTools, "j.toml").operations[0].kind, OperationKind::Finish);  // the default kind
+}
+
+TEST(JobFile, RoughingAndFinishingKeysAreRefusedOnTheOtherKindAndARoughingNeedsItsBlank) {
+  struct Case {
+    std::string text;
+    std::string key;
+    std::string says;
+  };
+  const std::vector<Case> cases = {
+      {rough_job("", "scallop_mm = 0.002\n"), "operation[0].scallop_mm", "applies only with kind = \"finish\""},
+      {rough_job("", "axis = \"auto\"\n"), "operation[0].axis", "applies only with kind = \"finish\""},
+      {rough_job("", "verify = true\n"), "operation[0].verify", "applies only with kind = \"finish\""},
+      {rough_job("", "stepdown_mm = 0\n"), "operation[0].stepdown_mm", "from 1e-06 to 10000 mm"},
+      {rough_job("", "stepover_fraction = 1.5\n"), "operation[0].stepover_fraction", "from 1e-06 to 1 "},
+      {rough_job("", "stock_to_leave_mm = -1\n"), "operation[0].stock_to_leave_mm", "from 0 to 100 mm"},
+      {tool_job("") + "[[operation]]\nname = \"r\"\nkind = \"semi\"\npart = \"wave_generator\"\ntool = \"t\"\n",
+       "operation[0].kind", "\"finish\", \"rough\""},
+      {rough_job("", "", false), "operation[0].part", "add a [[stock]] with part = \"wave_generator\""},
+      {tool_job("") + "[[operation]]\nname = \"f\"\npart = \"wave_generator\"\ntool = \"t\"\nstepdown_mm = 1\n",
+       "operation[0].stepdown_mm", "applies only with kind = \"rough\""},
+  };
+  for (const Case& c : cases) {
+    const std::vector<core::Diagnostic> ds = rejected(c.text);
+    ASSERT_FALSE(ds.empty()) << c.key;
+    const auto it = std::find_if(ds.begin(), ds.end(), [&](const core::Diagnostic& d) { return d.key == c.key; });
+    ASSERT_NE(it, ds.end()) << c.key << ": " << core::format(ds.front());
+    EXPECT_GT(it->line, 0) << c.key;
+    EXPECT_NE(it->message.find(c.says), std::string::npos) << c.says << "\n" << it->message;
   }
 }
 

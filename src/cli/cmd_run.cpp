@@ -24,11 +24,14 @@ std::string summary_table(const job::Job& job, const std::string& out_dir, const
   for (const job::OperationSummary& s : result.operations) {
     const std::string clearance =
         std::isfinite(s.min_body_clearance_mm) ? fmt::format("{:.3f} mm", s.min_body_clearance_mm) : "clear";
+    // A roughing has no band or root residual (it leaves its stock everywhere): its layers and rings instead.
+    const bool rough = s.kind == "rough";
+    const std::string band = rough ? fmt::format("{} layers", s.layers) : fmt::format("{:.0f}%", 100.0 * s.min_band_fraction);
+    const std::string residual = rough ? fmt::format("{} rings", s.rings) : fmt::format("{:.4f} mm", s.max_root_residual_mm);
     out += fmt::format(
-        "  {:<16} {:<15} {:>6} {:>8} {:>10.2f} {:>6.1f} m {:>8.0f}% {:>7.4f} mm {:>7.2f} um {:>10} {:>20} {:>7}  {}\n",
-        s.name, s.part, s.passes, s.poses, s.cut_length_mm / 1000.0, s.machining_time_min, 100.0 * s.min_band_fraction,
-        s.max_root_residual_mm, 1000.0 * std::max(0.0, s.worst_gouge_mm), clearance, s.machine, s.blocks,
-        s.ok ? "ok" : "FAILED: " + s.error);
+        "  {:<16} {:<15} {:>6} {:>8} {:>10.2f} {:>6.1f} m {:>9} {:>10} {:>7.2f} um {:>10} {:>20} {:>7}  {}\n", s.name,
+        s.part, s.passes, s.poses, s.cut_length_mm / 1000.0, s.machining_time_min, band, residual,
+        1000.0 * std::max(0.0, s.worst_gouge_mm), clearance, s.machine, s.blocks, s.ok ? "ok" : "FAILED: " + s.error);
   }
   bool any = false;
   for (const job::OperationSummary& s : result.operations) any = any || s.verified;

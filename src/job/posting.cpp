@@ -26,9 +26,14 @@ ToolpathOrigin origin_of(const Job& job, const Operation& op) {
   o.tool_number = op.tool_number;
   o.post_tolerance_mm = op.post_tolerance_mm;
   o.path_tolerance_mm = op.path_tolerance_mm.value_or(kDefaultTrajectoryShare * op.check.gouge_tolerance_mm);
-  o.tolerances = fmt::format("scallop {} mm, chord {} mm, gouge {} mm, post tip {} mm, path {} mm", op.plan.scallop_mm,
-                             op.plan.chord_tolerance_mm, op.check.gouge_tolerance_mm, op.post_tolerance_mm,
-                             *o.path_tolerance_mm);
+  o.tolerances = op.kind == OperationKind::Rough
+                     ? fmt::format("stock to leave {} mm, stepdown {} mm, chord {} mm, gouge {} mm, post tip {} mm, "
+                                   "path {} mm",
+                                   op.rough.stock_to_leave_mm, op.rough.stepdown_mm, op.rough.chord_tolerance_mm,
+                                   op.check.gouge_tolerance_mm, op.post_tolerance_mm, *o.path_tolerance_mm)
+                     : fmt::format("scallop {} mm, chord {} mm, gouge {} mm, post tip {} mm, path {} mm",
+                                   op.plan.scallop_mm, op.plan.chord_tolerance_mm, op.check.gouge_tolerance_mm,
+                                   op.post_tolerance_mm, *o.path_tolerance_mm);
   o.tool_shape = job.tool_of(op);
   return o;
 }

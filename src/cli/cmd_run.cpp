@@ -33,13 +33,26 @@ std::string summary_table(const job::Job& job, const std::string& out_dir, const
         s.part, s.passes, s.poses, s.cut_length_mm / 1000.0, s.machining_time_min, band, residual,
         1000.0 * std::max(0.0, s.worst_gouge_mm), clearance, s.machine, s.blocks, s.ok ? "ok" : "FAILED: " + s.error);
   }
-  bool any = false;
-  for (const job::OperationSummary& s : result.operations) any = any || s.verified;
+  bool any = false, any_rough = false;
+  for (const job::OperationSummary& s : result.operations) {
+    any = any || (s.verified && s.kind != "rough");
+    any_rough = any_rough || (s.verified && s.kind == "rough");
+  }
+  if (any_rough) {
+    out += fmt::format("  simulated roughing, against its target (the design + the stock to leave):\n  {:<16} {:>12} {:>12} "
+                       "{:>12} {:>8}\n",
+                       "operation", "below", "most left", "mean left", "time");
+    for (const job::OperationSummary& s : result.operations) {
+      if (!s.verified || s.kind != "rough") continue;
+      out += fmt::format("  {:<16} {:>9.3f} um {:>9.4f} mm {:>9.4f} mm {:>6.1f} s\n", s.name, 1e3 * s.sim_max_gouge_mm,
+                         s.sim_max_left_mm, s.sim_mean_left_mm, s.sim_seconds);
+    }
+  }
   if (any) {
     out += fmt::format("  simulated cut:\n  {:<16} {:>10} {:>12} {:>12} {:>14} {:>12} {:>8}\n", "operation", "gouge",
                        "max scallop", "mean scallop", "root residual", "uncut band", "time");
     for (const job::OperationSummary& s : result.operations) {
-      if (!s.verified) continue;
+      if (!s.verified || s.kind == "rough") continue;
       out += fmt::format("  {:<16} {:>7.3f} um {:>9.3f} um {:>9.3f} um {:>8.4f} mm{} {:>8.3f} mm2 {:>6.1f} s\n", s.name,
                          1e3 * s.sim_max_gouge_mm, 1e3 * s.sim_max_scallop_mm, 1e3 * s.sim_mean_scallop_mm,
                          s.sim_root_residual_mm, s.sim_root_residual_capped ? "+" : " ", s.sim_uncut_band_area_mm2,

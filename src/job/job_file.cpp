@@ -37,7 +37,7 @@ const std::vector<std::string> kToolKeys = {"name", "shape", "radius_mm", "corne
 // The keys only a finishing operation reads, and only a roughing.
 const std::vector<std::string> kFinishKeys = {"strategy", "ordering", "flanks", "scallop_mm", "pencil_passes", "r_min_mm",
     "r_max_mm", "axis", "lead_deg", "tilt_deg", "max_axis_step_deg", "rapids", "clearance_mm", "retract_mm",
-    "lead_radius_mm", "on_gouge", "verify", "verify_cell_mm", "verify_allowance_mm"};
+    "lead_radius_mm", "on_gouge", "verify_allowance_mm"};
 const std::vector<std::string> kRoughKeys = {"stepdown_mm", "stepover_mm", "stepover_fraction", "stock_to_leave_mm",
                                              "entry_clearance_mm"};
 const std::vector<std::string> kOperationKeys = {"name", "kind", "part", "tool", "stepdown_mm", "stepover_mm",
@@ -474,7 +474,8 @@ std::vector<Operation> read_operations(const toml::array* tables, const Job& job
     // Default: the tool's place among the [[tool]] tables, so that each tool has its own T number.
     const int default_number = tool ? static_cast<int>(tool - job.tools.data()) + 1 : op.tool_number;
     op.tool_number = t.integer_in("tool_number", "the T and H number", 1, kMaxToolNumber).value_or(default_number);
-    if (finish) read_verify_keys(t, *table, job, op);
+    if (!finish) op.simulation.cell_mm = kDefaultRoughCell_mm;
+    read_verify_keys(t, *table, job, op);
     std::vector<Diagnostic> check_problems = collision::validate(op.check);
     for (auto& d : check_problems) {
       if (d.key == "clearance_mm") d.key = "body_clearance_mm";

@@ -102,6 +102,7 @@ json summary_json(const OperationSummary& s, const fs::path& staged) {
   const auto simulated = [&](auto value) { return s.verified ? json(value) : json(); };
   // Nor is a figure of a program that was never posted (an operation whose check failed).
   const auto posted = [&](auto value) { return s.posted ? json(value) : json(); };
+  const bool rough = s.kind == "rough";  // a roughing's figures are against its target, a finishing's against the band
   return {{"name", s.name},
           {"part", s.part},
           {"kind", s.kind},
@@ -114,8 +115,8 @@ json summary_json(const OperationSummary& s, const fs::path& staged) {
           {"scallop_target_mm", s.scallop_target_mm},
           {"stepover_mm", s.stepover_mm},
           {"stock_to_leave_mm", s.stock_to_leave_mm},
-          {"layers", s.kind == "rough" ? json(s.layers) : json()},
-          {"rings", s.kind == "rough" ? json(s.rings) : json()},
+          {"layers", rough ? json(s.layers) : json()},
+          {"rings", rough ? json(s.rings) : json()},
           {"cut_length_mm", s.cut_length_mm},
           {"rapid_length_mm", s.rapid_length_mm},
           {"machining_time_min", s.machining_time_min},
@@ -139,11 +140,13 @@ json summary_json(const OperationSummary& s, const fs::path& staged) {
           {"cycle_time_min", posted(s.cycle_time_min)},
           {"verified", s.verified},
           {"simulated_max_gouge_mm", simulated(s.sim_max_gouge_mm)},
-          {"simulated_max_scallop_mm", simulated(s.sim_max_scallop_mm)},
-          {"simulated_mean_scallop_mm", simulated(s.sim_mean_scallop_mm)},
-          {"simulated_root_residual_mm", simulated(s.sim_root_residual_mm)},
-          {"simulated_root_residual_capped", simulated(s.sim_root_residual_capped)},
-          {"simulated_uncut_band_area_mm2", simulated(s.sim_uncut_band_area_mm2)},
+          {"simulated_max_scallop_mm", rough ? json() : simulated(s.sim_max_scallop_mm)},
+          {"simulated_mean_scallop_mm", rough ? json() : simulated(s.sim_mean_scallop_mm)},
+          {"simulated_root_residual_mm", rough ? json() : simulated(s.sim_root_residual_mm)},
+          {"simulated_root_residual_capped", rough ? json() : simulated(s.sim_root_residual_capped)},
+          {"simulated_uncut_band_area_mm2", rough ? json() : simulated(s.sim_uncut_band_area_mm2)},
+          {"simulated_max_left_mm", rough ? simulated(s.sim_max_left_mm) : json()},
+          {"simulated_mean_left_mm", rough ? simulated(s.sim_mean_left_mm) : json()},
           {"files", files}};
 }
 
@@ -176,6 +179,26 @@ constexpr double kMotionSamplingErrorMm = 1e-4;
 /// Simulation error allowed on top of the scallop target: the motion sampling and the grid (cell^2 / 8R).
 double simulation_error_mm(const verify::SimulationOptions& o, double R) {
   return kMotionSamplingErrorMm + o.cell_mm * o.cell_mm / (8.0 * R);
+}
+
+/// Writes a simulation's <op>.deviation.json, .vti and .png and adds it to the setup sheet: `deviation_mm` per cell of
+/// `field`, coloured from the gouge tolerance below to `upper_scale_mm` above.
+void write_deviation(const Operation& op, const json& report, const verify::HeightField& field,
+                     const std::vector<float>& deviation_mm, double upper_scale_mm, OperationSummary& s, Staging& staging,
+                     SheetBuilder& sheet) {
+  const fs::path file = staging.file(op.name + ".deviation.json");
+  core::write_file_atomically(file, report.dump(1) + "\n");
+  s.files.push_back(file.filename());
+  const preview::GridValues grid{field.nx, field.ny, field.x0_mm, field.y0_mm, field.cell_mm, deviation_mm, field.z_mm};
+  const fs::path vti = staging.file(op.name + ".deviation.vti");
+  const fs::path png = staging.file(op.name + ".deviation.png");
+  preview::write_deviation_vti(vti, grid);
+  s.files.push_back(vti.filename());
+  preview::write_deviation_png(png, grid, op.check.gouge_tolerance_mm, upper_scale_mm);
+  s.files.push_back(png.filename());
+  sheet.add_deviation(op.name, report_html::drawn_deviation(field.nx, field.ny, field.x0_mm, field.y0_mm, field.cell_mm,
+                                                            deviation_mm, field.z_mm, op.check.gouge_tolerance_mm,
+                                                            upper_scale_mm, sheet.options()));
 }
 
 /// Simulates the operation's cut, adds its figures to the summary, writes the deviation report.
@@ -233,19 +256,55 @@ void simulate(const Operation& op, const toolpath::Tool& tool, const surface::Pa
                        {"symmetry_order", cut.symmetry_order},
                        {"periodic_positions", cut.periodic_positions},
                        {"other_positions", cut.other_positions}};
-  const fs::path file = staging.file(op.name + ".deviation.json");
-  core::write_file_atomically(file, report.dump(1) + "\n");
-  s.files.push_back(file.filename());
-  const preview::GridValues grid{stock.nx, stock.ny, stock.x0_mm, stock.y0_mm, stock.cell_mm, d.deviation_mm, stock.z_mm};
-  const fs::path vti = staging.file(op.name + ".deviation.vti");
-  const fs::path png = staging.file(op.name + ".deviation.png");
-  preview::write_deviation_vti(vti, grid);
-  s.files.push_back(vti.filename());
-  preview::write_deviation_png(png, grid, op.check.gouge_tolerance_mm, scallop_limit);
-  s.files.push_back(png.filename());
-  sheet.add_deviation(op.name, report_html::drawn_deviation(stock.nx, stock.ny, stock.x0_mm, stock.y0_mm, stock.cell_mm,
-                                                            d.deviation_mm, stock.z_mm, op.check.gouge_tolerance_mm,
-                                                            scallop_limit, sheet.options()));
+  write_deviation(op, report, stock, d.deviation_mm, scallop_limit, s, staging, sheet);
+}
+
+/// Simulates a roughing from its part's blank (the program as the machine runs it, with the real tool) and measures
+/// what it leaves against its target, the design offset by the stock to leave: a cut below it by more than the gouge
+/// tolerance fails the operation. The motion is sampled within half the gouge tolerance (the staircase of a flat
+/// bottom, the cusp of the end along the motion).
+void simulate_rough(const Job& job, const Operation& op, const toolpath::Tool& tool, const surface::PartFaces& part,
+                    const post::MachineProgram& program, const core::Execution& execution, OperationSummary& s,
+                    Staging& staging, SheetBuilder& sheet) {
+  const auto t0 = std::chrono::steady_clock::now();
+  verify::HeightField blank = verify::make_blank(part, *job.stock_of(op.part), op.simulation, execution);
+  const double error_mm = 0.5 * op.check.gouge_tolerance_mm;
+  const double curvature_radius = tool.shape == toolpath::ToolShape::Flat ? tool.radius_mm : toolpath::corner_radius_of(tool);
+  const double step_mm = verify::motion_step_mm(curvature_radius, error_mm);
+  const double tool_length_mm = toolpath::overall_length_mm(tool);  // as post_settings gives it to the post
+  const verify::CutStats cut = verify::cut(
+      blank, tool,
+      verify::positions_along(program, op.machine, toolpath::corner_radius_of(tool), step_mm, tool_length_mm, execution,
+                              error_mm),
+      op.simulation, execution);
+  const verify::TargetDeviation d = verify::deviation_from_target(blank, part, op.rough.stock_to_leave_mm, execution);
+  s.verified = true;
+  s.sim_max_gouge_mm = std::max(0.0, -d.min_mm);
+  s.sim_max_left_mm = d.max_mm;
+  s.sim_mean_left_mm = d.mean_mm;
+  s.sim_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (s.ok && s.sim_max_gouge_mm > op.check.gouge_tolerance_mm) {
+    s.ok = false;
+    s.error = fmt::format("simulated cut {:.3f} um below the target (the design + {} mm) at ({:.3f}, {:.3f}) mm exceeds "
+                          "the gouge tolerance {:.3f} um",
+                          1e3 * s.sim_max_gouge_mm, op.rough.stock_to_leave_mm, d.min_xy.x(), d.min_xy.y(),
+                          1e3 * op.check.gouge_tolerance_mm);
+  }
+  const json report = {{"relative_to", "target: the design offset by stock_to_leave_mm"},
+                       {"stock_to_leave_mm", op.rough.stock_to_leave_mm},
+                       {"cell_mm", op.simulation.cell_mm},
+                       {"motion_step_mm", step_mm},
+                       {"motion_rise_mm", error_mm},
+                       {"cells", d.cells},
+                       {"min_mm", d.min_mm},
+                       {"min_xy_mm", {d.min_xy.x(), d.min_xy.y()}},
+                       {"max_left_mm", d.max_mm},
+                       {"max_left_xy_mm", {d.max_xy.x(), d.max_xy.y()}},
+                       {"mean_left_mm", d.mean_mm},
+                       {"symmetry_order", cut.symmetry_order},
+                       {"periodic_positions", cut.periodic_positions},
+                       {"other_positions", cut.other_positions}};
+  write_deviation(op, report, blank, d.deviation_mm, op.rough.stock_to_leave_mm, s, staging, sheet);
 }
 
 /// The origin the operation's toolpath file carries and its program is posted from: origin_of() and the setup
@@ -314,11 +373,8 @@ class Steps {
   int number_ = 0;
 };
 
-/// Whether the run simulates the operation's cut: a finishing with verify = true, or every finishing under
-/// helicam verify. (A roughing is checked against its target exactly; its material simulation is not implemented.)
-bool simulated(const Operation& op, const RunOptions& options) {
-  return op.kind == OperationKind::Finish && (options.verify_all || op.verify);
-}
+/// Whether the run simulates the operation's cut: verify = true, or every operation under helicam verify.
+bool simulated(const Operation& op, const RunOptions& options) { return options.verify_all || op.verify; }
 
 /// The steps of one operation: plan, check, and (when posted) post and simulate.
 int operation_steps(const Operation& op, const RunOptions& options) {
@@ -401,10 +457,6 @@ OperationSummary run_operation(const Job& job, const Operation& op, Checkers& ch
   const toolpath::Tool& tool = job.tool_of(op);
   const collision::GougeChecker& checker = checkers.of(op.part);
 
-  if (op.kind == OperationKind::Rough && options.verify_all) {
-    s.findings.push_back("not simulated: the material simulation of a roughing is not implemented yet; its gouges are "
-                         "checked against the design offset by stock_to_leave_mm exactly");
-  }
   collision::ResponseResult checked;
   const bool planned = op.kind == OperationKind::Rough
                            ? plan_roughing(job, op, checker, tool, execution, steps, s, checked)
@@ -448,7 +500,11 @@ OperationSummary run_operation(const Job& job, const Operation& op, Checkers& ch
       const post::MachineProgram program = post_operation(job, op, path, options.version, sheet, s, staging);
       if (simulated(op, options)) {
         steps.begin("simulate " + op.name);
-        simulate(op, tool, checker.part(), program, execution, s, staging, sheet);
+        if (op.kind == OperationKind::Rough) {
+          simulate_rough(job, op, tool, checker.part(), program, execution, s, staging, sheet);
+        } else {
+          simulate(op, tool, checker.part(), program, execution, s, staging, sheet);
+        }
       }
     } catch (const core::LimitExceeded&) {
       throw;  // a resource bound stops the whole job, nothing written

@@ -41,7 +41,7 @@ std::vector<ToolPosition> positions_along(const toolpath::Toolpath& path, double
 
 std::vector<ToolPosition> positions_along(const post::MachineProgram& program, const post::Machine& machine,
                                           double R, double step_mm, double tool_length_mm,
-                                          const core::Execution& execution) {
+                                          const core::Execution& execution, double rise_mm) {
   std::vector<const post::MotionBlock*> blocks;
   for (const post::ProgramItem& item : program.items) {
     if (const auto* block = std::get_if<post::MotionBlock>(&item)) blocks.push_back(block);
@@ -57,14 +57,16 @@ std::vector<ToolPosition> positions_along(const post::MachineProgram& program, c
       return;
     }
     constexpr int kProbe = 8;
-    double length = 0.0;
+    double length = 0.0, rise = 0.0;
     Eigen::Vector3d last = post::interpolate(machine, *blocks[i - 1], block, 0.0, tool_length_mm).tip_mm;
     for (int k = 1; k <= kProbe; ++k) {
       const Eigen::Vector3d p = post::interpolate(machine, *blocks[i - 1], block, double(k) / kProbe, tool_length_mm).tip_mm;
       length += (p - last).norm();
+      rise += std::abs(p.z() - last.z());
       last = p;
     }
-    count[i + 1] = static_cast<std::size_t>(std::max(1, static_cast<int>(std::ceil(length / step_mm))));
+    const double n = std::max({1.0, std::ceil(length / step_mm), std::ceil(rise / rise_mm)});
+    count[i + 1] = static_cast<std::size_t>(std::min(n, 1e9));
   });
   for (std::size_t i = 1; i < count.size(); ++i) count[i] += count[i - 1];  // count[i]: first slot of block i
   std::vector<ToolPosition> out(count.back());

@@ -505,4 +505,77 @@ DeviationReport deviation(const HeightField& f, const surface::PartFaces& part, 
   return r;
 }
 
+namespace {
+
+/// What deviation_from_target measures on one row.
+struct RowTarget {
+  double min = std::numeric_limits<double>::infinity(), max = -std::numeric_limits<double>::infinity();
+  std::size_t min_cell = 0, max_cell = 0, cells = 0;
+  double sum = 0.0;
+};
+
+}  // namespace
+
+TargetDeviation deviation_from_target(const HeightField& f, const surface::PartFaces& part, double offset_mm,
+                                      const core::Execution& execution) {
+  check_face(part);
+  TargetDeviation r;
+  r.deviation_mm.assign(f.z_mm.size(), std::numeric_limits<float>::quiet_NaN());
+  std::vector<RowTarget> rows(static_cast<std::size_t>(std::max(f.ny, 0)));
+  const int n = static_cast<int>(part.flanks.size());
+  core::parallel_for(rows.size(), execution, [&](std::size_t iy) {
+    RowTarget& row = rows[iy];
+    for (int ix = 0; ix < f.nx; ++ix) {
+      const std::size_t i = iy * static_cast<std::size_t>(f.nx) + static_cast<std::size_t>(ix);
+      if (std::isnan(f.z_mm[i])) continue;
+      const Eigen::Vector2d c = f.center_of(ix, static_cast<int>(iy));
+      const std::optional<CellDesign> design = design_of_face(part, c);
+      if (!design) continue;
+      const Eigen::Vector3d p(c.x(), c.y(), f.z_mm[i]);
+      double nearest = std::numeric_limits<double>::infinity();
+      for (int k = design->flank - 2; k <= design->flank + 2; ++k) {
+        const int kk = part.full_turn ? (k + n) % n : k;
+        if (kk < 0 || kk >= n) continue;
+        nearest = std::min(nearest, part.flanks[static_cast<std::size_t>(kk)].surface.closest_point(p).distance_mm);
+      }
+      const double d = (f.z_mm[i] < design->z_mm ? -nearest : nearest) - offset_mm;
+      r.deviation_mm[i] = static_cast<float>(d);
+      ++row.cells;
+      row.sum += d;
+      if (d < row.min) {
+        row.min = d;
+        row.min_cell = i;
+      }
+      if (d > row.max) {
+        row.max = d;
+        row.max_cell = i;
+      }
+    }
+  }, 8);
+  double sum = 0.0;
+  double low = std::numeric_limits<double>::infinity(), high = -low;
+  for (const RowTarget& row : rows) {  // in row order: the first extreme cell wins
+    if (row.cells == 0) continue;
+    const auto xy = [&](std::size_t cell) {
+      return f.center_of(static_cast<int>(cell % f.nx), static_cast<int>(cell / f.nx));
+    };
+    if (row.min < low) {
+      low = row.min;
+      r.min_xy = xy(row.min_cell);
+    }
+    if (row.max > high) {
+      high = row.max;
+      r.max_xy = xy(row.max_cell);
+    }
+    sum += row.sum;
+    r.cells += row.cells;
+  }
+  if (r.cells > 0) {
+    r.min_mm = low;
+    r.max_mm = high;
+    r.mean_mm = sum / static_cast<double>(r.cells);
+  }
+  return r;
+}
+
 }  // namespace helicam::verify

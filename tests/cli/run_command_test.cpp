@@ -414,13 +414,26 @@ TEST(RunCommand, RoughingFromTheBlankWithFlatAndBullEndsPostsProgramsThatStayOnT
     ASSERT_EQ(p.exit_code, 0) << p.err;
     EXPECT_TRUE(slurp(again) == slurp(out / (name + ".ngc"))) << name;
   }
-  // helicam verify says that it does not simulate a roughing (and still passes: its check is exact).
+  // helicam verify simulates the programs from the blanks: nothing below the target beyond the gouge tolerance, and
+  // material left above it (the roots the tools cannot reach, the cusps between rings), with where the most is.
   const fs::path verified = fresh_dir("run", "rough-verify");
-  const auto v = run_command(kExe + " verify tests/data/rough-small.toml --out " + verified.string(), kSource);
+  const auto v = run_command(kExe + " verify tests/data/rough-small.toml --set operation.cam_rough.verify_cell_mm=0.1 "
+                                    "--set operation.gear_rough.verify_cell_mm=0.1 --out " + verified.string(),
+                             kSource);
   EXPECT_EQ(v.exit_code, 0) << v.out << v.err;
   const auto vr = nlohmann::json::parse(slurp(verified / "report.json"));
-  EXPECT_NE(vr["operations"][0]["findings"].dump().find("not simulated"), std::string::npos);
-  EXPECT_TRUE(vr["operations"][0]["simulated_max_gouge_mm"].is_null());
+  for (const auto& op : vr["operations"]) {
+    EXPECT_TRUE(op["verified"].get<bool>()) << op.dump();
+    EXPECT_LE(op["simulated_max_gouge_mm"].get<double>(), 0.01) << op.dump();
+    EXPECT_GT(op["simulated_max_left_mm"].get<double>(), 0.05) << op.dump();
+    EXPECT_TRUE(op["simulated_max_scallop_mm"].is_null());  // a finishing's figure: none for a roughing
+    const auto dev = nlohmann::json::parse(slurp(verified / (op["name"].get<std::string>() + ".deviation.json")));
+    EXPECT_EQ(dev["stock_to_leave_mm"], 0.2);
+    EXPECT_GT(dev["cells"].get<double>(), 1e5);
+    EXPECT_GE(dev["min_mm"].get<double>(), -0.01);
+    EXPECT_EQ(dev["max_left_xy_mm"].size(), 2u);
+    EXPECT_TRUE(fs::exists(verified / (op["name"].get<std::string>() + ".deviation.vti")));
+  }
   fs::remove_all(out);
   fs::remove_all(scratch);
   fs::remove_all(verified);

@@ -356,6 +356,7 @@ TEST(JobFile, RoughingOperationsTakeAnyEndAndTheirOwnKeys) {
   EXPECT_EQ(op.check.stock_to_leave_mm, 0.3);  // checked against the target
   EXPECT_EQ(op.check.gouge_tolerance_mm, kDefaultRoughGougeTolerance_mm);
   EXPECT_EQ(op.machine.name, "linuxcnc-xyzc");  // the tool along the part axis: the 4-axis machine
+  EXPECT_EQ(op.simulation.cell_mm, kDefaultRoughCell_mm);
   const Job defaults = parse_job(rough_job("shape = \"bull\"\ncorner_radius_mm = 1\n", ""), "j.toml");
   EXPECT_EQ(defaults.operations[0].rough.chord_tolerance_mm, kDefaultRoughChordTolerance_mm);
   EXPECT_EQ(defaults.operations[0].rough.stepdown_mm, toolpath::RoughOptions{}.stepdown_mm);
@@ -371,7 +372,8 @@ TEST(JobFile, RoughingAndFinishingKeysAreRefusedOnTheOtherKindAndARoughingNeedsI
   const std::vector<Case> cases = {
       {rough_job("", "scallop_mm = 0.002\n"), "operation[0].scallop_mm", "applies only with kind = \"finish\""},
       {rough_job("", "axis = \"auto\"\n"), "operation[0].axis", "applies only with kind = \"finish\""},
-      {rough_job("", "verify = true\n"), "operation[0].verify", "applies only with kind = \"finish\""},
+      {rough_job("", "verify_allowance_mm = 0.1\n"), "operation[0].verify_allowance_mm",
+       "applies only with kind = \"finish\""},
       {rough_job("", "stepdown_mm = 0\n"), "operation[0].stepdown_mm", "from 1e-06 to 10000 mm"},
       {rough_job("", "stepover_fraction = 1.5\n"), "operation[0].stepover_fraction", "from 1e-06 to 1 "},
       {rough_job("", "stock_to_leave_mm = -1\n"), "operation[0].stock_to_leave_mm", "from 0 to 100 mm"},

@@ -58,7 +58,7 @@ TEST(RoughSimulation, TheRoughedCamIsNowhereBelowTheTargetAndNoHigherThanTheTool
     const toolpath::RoughPlan plan = toolpath::plan_rough(cam, blank, tool, ro);
     const SimulationOptions o = window();
     HeightField rough = make_blank(cam, blank, o);
-    cut(rough, tool, positions_along(plan.path, 0.01), o);
+    cut(rough, tool, positions_along(plan.path, 0.02), o);
 
     // What the tool can reach at best: CL points on the target over a raster three times finer than the rings.
     const toolpath::Tool grown = toolpath::grown_tool(tool, ro.stock_to_leave_mm);
@@ -82,6 +82,7 @@ TEST(RoughSimulation, TheRoughedCamIsNowhereBelowTheTargetAndNoHigherThanTheTool
     const double Rg = grown.radius_mm, half = 0.5 * plan.stepover_mm;
     ASSERT_LE(plan.stepover_mm, 2.0 * (tool.radius_mm - toolpath::corner_radius_of(tool)));
     const double cusp = q * (Rg - std::sqrt(Rg * Rg - half * half));
+    const TargetDeviation target = deviation_from_target(rough, cam, ro.stock_to_leave_mm);
     double lowest = std::numeric_limits<double>::infinity(), highest = -lowest;
     std::size_t cells = 0;
     for (int iy = 0; iy < rough.ny; ++iy) {
@@ -93,6 +94,8 @@ TEST(RoughSimulation, TheRoughedCamIsNowhereBelowTheTargetAndNoHigherThanTheTool
         if (phi < 0.3 || phi > 0.9) continue;  // the raster's edges
         ++cells;
         const double d = distance_to_design(cam, {c.x(), c.y(), rough.z_mm[i]});
+        // deviation_from_target measures the same on its neighbouring flanks (float per cell).
+        ASSERT_NEAR(target.deviation_mm[i], d - ro.stock_to_leave_mm, 1e-6) << ix << " " << iy;
         lowest = std::min(lowest, d - ro.stock_to_leave_mm);
         highest = std::max(highest, rough.z_mm[i] - ideal.z_mm[i]);
         ASSERT_GE(d, ro.stock_to_leave_mm - ro.chord_tolerance_mm) << ix << " " << iy;
@@ -101,6 +104,8 @@ TEST(RoughSimulation, TheRoughedCamIsNowhereBelowTheTargetAndNoHigherThanTheTool
     }
     EXPECT_GT(cells, 100000u);
     EXPECT_LT(lowest, 1e-3);  // the roughing reaches the target: it is not merely high everywhere
+    EXPECT_LE(target.min_mm, lowest + 1e-9);  // over the whole window (the test's cells are a part of it)
+    EXPECT_GE(target.min_mm, -ro.chord_tolerance_mm);
     RecordProperty(toolpath::shape_name(tool.shape) + "_cusp_bound_um", std::to_string(cusp * 1e3));
     RecordProperty(toolpath::shape_name(tool.shape) + "_highest_above_reach_um", std::to_string(highest * 1e3));
   }

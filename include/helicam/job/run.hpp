@@ -54,12 +54,14 @@ struct OperationSummary {
   double path_tolerance_mm = 0.0;      ///< the blend tolerance the program states (G64 P ...) [mm]
   double cycle_time_min = 0.0;         ///< estimated cycle time on the machine (axis limits, path mode) [min]
   bool verified = false;               ///< the material removal was simulated
-  double sim_max_gouge_mm = 0.0;       ///< simulated: deepest cut below the design [mm]
+  double sim_max_gouge_mm = 0.0;       ///< simulated: deepest cut below the design (a roughing: below its target) [mm]
   double sim_max_scallop_mm = 0.0;     ///< simulated: most material left in the reachable band [mm]
   double sim_mean_scallop_mm = 0.0;    ///< simulated: mean material left in the band [mm]
   double sim_root_residual_mm = 0.0;   ///< simulated: most material left outside the band, capped by the allowance [mm]
   bool sim_root_residual_capped = false;  ///< the root residual reaches the stock allowance (it is at least that)
   double sim_uncut_band_area_mm2 = 0.0;   ///< band area never touched [mm^2]
+  double sim_max_left_mm = 0.0;        ///< simulated roughing: most material left above its target [mm]
+  double sim_mean_left_mm = 0.0;       ///< simulated roughing: mean material left above its target [mm]
   double sim_seconds = 0.0;            ///< simulation time [s]
   std::vector<std::filesystem::path> files;  ///< written for this operation
 };

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "helicam/post/machine.hpp"
+#include "helicam/core/unbounded.hpp"
 #include "helicam/post/program.hpp"
 #include "helicam/toolpath/toolpath.hpp"
 #include "helicam/verify/simulation.hpp"
@@ -15,12 +16,14 @@ namespace helicam::verify {
 
 std::vector<ToolPosition> positions_along(const toolpath::Toolpath& path, double step_mm);
 
-/// Ball positions along a machine program's motion blocks (ball centre = FK tip + R axis), every block
-/// sampled at most step_mm apart (its length measured on a first sampling). `tool_length_mm` is the one the program
-/// was posted with (machines with tool_length = "post"). Runs on execution.threads (the same positions whatever their
-/// count); polls execution.stop at every block (throws core::Cancelled).
+/// Tool positions along a machine program's motion blocks (CL point = FK tip + h axis, h the CL point's height above
+/// the tip: toolpath::corner_radius_of), every block sampled at most step_mm apart and with the tip's height changing
+/// by at most rise_mm between samples (a flat bottom's staircase; both measured on a first sampling).
+/// `tool_length_mm` is the one the program was posted with (machines with tool_length = "post"). Runs on
+/// execution.threads (the same positions whatever their count); polls execution.stop at every block (throws
+/// core::Cancelled).
 std::vector<ToolPosition> positions_along(const post::MachineProgram& program, const post::Machine& machine,
-                                          double ball_radius_mm, double step_mm, double tool_length_mm = 0.0,
-                                          const core::Execution& execution = {});
+                                          double cl_height_mm, double step_mm, double tool_length_mm = 0.0,
+                                          const core::Execution& execution = {}, double rise_mm = core::unbounded);
 
 }  // namespace helicam::verify

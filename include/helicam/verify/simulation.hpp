@@ -109,6 +109,23 @@ CutStats cut(HeightField& stock, const toolpath::Tool& tool, std::vector<ToolPos
 /// of false material under a ball of radius R: sqrt(8 R e) [mm].
 double motion_step_mm(double ball_radius_mm, double max_error_mm);
 
+/// How a simulated surface stands on the design offset by `offset_mm` (a roughing's target): every cell's exact
+/// distance to the design (negative below it) minus the offset. Rows on the threads, merged in row order.
+struct TargetDeviation {
+  double min_mm = 0.0;                                   ///< the lowest cell: < 0 cut into the target [mm]
+  Eigen::Vector2d min_xy = Eigen::Vector2d::Zero();      ///< where [mm]
+  double max_mm = 0.0;                                   ///< the most material left above the target [mm]
+  Eigen::Vector2d max_xy = Eigen::Vector2d::Zero();      ///< where [mm]
+  double mean_mm = 0.0;                                  ///< mean over the face's cells [mm]
+  std::size_t cells = 0;                                 ///< cells of the face measured
+  std::vector<float> deviation_mm;                       ///< per cell (NaN outside the face) [mm]
+};
+
+/// The deviation of a simulated face from its target. The distance is exact: closest points on the cell's design
+/// flank and its two neighbours either side. Throws core::InvalidInput as design_at.
+TargetDeviation deviation_from_target(const HeightField& field, const surface::PartFaces& part, double offset_mm,
+                                      const core::Execution& execution = {});
+
 /// Deviation of the simulated surface from the design, measured along the design normal at each cell:
 /// d = (z_sim - z_design) n_z; > 0 material left, < 0 gouge.
 struct DeviationReport {

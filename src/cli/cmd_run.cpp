@@ -40,12 +40,13 @@ std::string summary_table(const job::Job& job, const std::string& out_dir, const
   }
   if (any_rough) {
     out += fmt::format("  simulated roughing, against its target (the design + the stock to leave):\n  {:<16} {:>12} {:>12} "
-                       "{:>12} {:>8}\n",
-                       "operation", "below", "most left", "mean left", "time");
+                       "{:>12} {:>14} {:>9} {:>13} {:>8}\n",
+                       "operation", "below", "most left", "mean left", "removed", "air cut", "depth of cut", "time");
     for (const job::OperationSummary& s : result.operations) {
       if (!s.verified || s.kind != "rough") continue;
-      out += fmt::format("  {:<16} {:>9.3f} um {:>9.4f} mm {:>9.4f} mm {:>6.1f} s\n", s.name, 1e3 * s.sim_max_gouge_mm,
-                         s.sim_max_left_mm, s.sim_mean_left_mm, s.sim_seconds);
+      out += fmt::format("  {:<16} {:>9.3f} um {:>9.4f} mm {:>9.4f} mm {:>10.0f} mm3 {:>8.1f}% {:>10.3f} mm {:>6.1f} s\n",
+                         s.name, 1e3 * s.sim_max_gouge_mm, s.sim_max_left_mm, s.sim_mean_left_mm, s.sim_removed_mm3,
+                         100.0 * s.sim_air_cut_fraction, s.sim_max_axial_engagement_mm, s.sim_seconds);
     }
   }
   if (any) {

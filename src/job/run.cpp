@@ -147,6 +147,9 @@ json summary_json(const OperationSummary& s, const fs::path& staged) {
           {"simulated_uncut_band_area_mm2", rough ? json() : simulated(s.sim_uncut_band_area_mm2)},
           {"simulated_max_left_mm", rough ? simulated(s.sim_max_left_mm) : json()},
           {"simulated_mean_left_mm", rough ? simulated(s.sim_mean_left_mm) : json()},
+          {"simulated_removed_mm3", rough ? simulated(s.sim_removed_mm3) : json()},
+          {"simulated_air_cut_fraction", rough ? simulated(s.sim_air_cut_fraction) : json()},
+          {"simulated_max_axial_engagement_mm", rough ? simulated(s.sim_max_axial_engagement_mm) : json()},
           {"files", files}};
 }
 
@@ -267,16 +270,27 @@ void simulate_rough(const Job& job, const Operation& op, const toolpath::Tool& t
                     const post::MachineProgram& program, const core::Execution& execution, OperationSummary& s,
                     Staging& staging, SheetBuilder& sheet) {
   const auto t0 = std::chrono::steady_clock::now();
-  verify::HeightField blank = verify::make_blank(part, *job.stock_of(op.part), op.simulation, execution);
+  // Without the symmetry: every position cuts in the program's order, so what each one removes is its engagement.
+  verify::SimulationOptions sim = op.simulation;
+  sim.use_symmetry = false;
+  verify::HeightField blank = verify::make_blank(part, *job.stock_of(op.part), sim, execution);
+  const auto volume = [&] {
+    double sum = 0.0;
+    for (const double z : blank.z_mm) sum += std::isnan(z) ? 0.0 : z;
+    return sum * blank.cell_mm * blank.cell_mm;
+  };
+  const double before_mm3 = volume();
   const double error_mm = 0.5 * op.check.gouge_tolerance_mm;
   const double curvature_radius = tool.shape == toolpath::ToolShape::Flat ? tool.radius_mm : toolpath::corner_radius_of(tool);
   const double step_mm = verify::motion_step_mm(curvature_radius, error_mm);
   const double tool_length_mm = toolpath::overall_length_mm(tool);  // as post_settings gives it to the post
-  const verify::CutStats cut = verify::cut(
-      blank, tool,
-      verify::positions_along(program, op.machine, toolpath::corner_radius_of(tool), step_mm, tool_length_mm, execution,
-                              error_mm),
-      op.simulation, execution);
+  std::vector<verify::ToolPosition> positions = verify::positions_along(
+      program, op.machine, toolpath::corner_radius_of(tool), step_mm, tool_length_mm, execution, error_mm);
+  const std::size_t n_positions = positions.size();
+  const verify::CutStats cut = verify::cut(blank, tool, std::move(positions), sim, execution);
+  s.sim_removed_mm3 = before_mm3 - volume();
+  s.sim_air_cut_fraction = n_positions ? 1.0 - static_cast<double>(cut.cutting_positions) / static_cast<double>(n_positions) : 0.0;
+  s.sim_max_axial_engagement_mm = cut.max_axial_engagement_mm;
   const verify::TargetDeviation d = verify::deviation_from_target(blank, part, op.rough.stock_to_leave_mm, execution);
   s.verified = true;
   s.sim_max_gouge_mm = std::max(0.0, -d.min_mm);
@@ -301,9 +315,11 @@ void simulate_rough(const Job& job, const Operation& op, const toolpath::Tool& t
                        {"max_left_mm", d.max_mm},
                        {"max_left_xy_mm", {d.max_xy.x(), d.max_xy.y()}},
                        {"mean_left_mm", d.mean_mm},
-                       {"symmetry_order", cut.symmetry_order},
-                       {"periodic_positions", cut.periodic_positions},
-                       {"other_positions", cut.other_positions}};
+                       {"removed_mm3", s.sim_removed_mm3},
+                       {"positions", n_positions},
+                       {"cutting_positions", cut.cutting_positions},
+                       {"air_cut_fraction", s.sim_air_cut_fraction},
+                       {"max_axial_engagement_mm", s.sim_max_axial_engagement_mm}};
   write_deviation(op, report, blank, d.deviation_mm, op.rough.stock_to_leave_mm, s, staging, sheet);
 }
 

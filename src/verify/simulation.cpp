@@ -229,10 +229,16 @@ constexpr std::size_t kPositionsPerPoll = 256;
 
 namespace {
 
+/// What one band of cut_cells saw of each position: whether it removed material there, and how deep at most.
+struct Engagement {
+  std::vector<unsigned char> cut;  ///< per position: 1 when it removed material from a cell of the band
+  double deepest_mm = 0.0;         ///< the deepest removal at one cell by one position [mm]
+};
+
 /// Cuts the cells of `cells` with the tool at every position, on threads that own bands of tile rows; counts the
-/// positions in execution.work.
+/// positions in execution.work. With `engagement`, also what each position removed (merged over the bands).
 void cut_cells(HeightField& f, const toolpath::Tool& tool, std::span<const ToolPosition> positions,
-               const detail::CellRect& cells, const core::Execution& execution) {
+               const detail::CellRect& cells, const core::Execution& execution, Engagement* engagement = nullptr) {
   const double R = tool.radius_mm;
   const double corner = toolpath::corner_radius_of(tool);
   // The end's lowest point at squared horizontal distance e2 < R^2 from the axis, below the CL point: the sphere's
@@ -271,13 +277,18 @@ void cut_cells(HeightField& f, const toolpath::Tool& tool, std::span<const ToolP
   const int rows = cell_ty1 - cell_ty0 + 1;
   const int bands = std::max(1, std::min(core::resolve_threads(execution.threads), rows));
   execution.add_total(static_cast<std::uint64_t>(bands) * positions.size());
+  std::vector<Engagement> per_band(engagement ? static_cast<std::size_t>(bands) : 0);
+  for (Engagement& e : per_band) e.cut.assign(positions.size(), 0);
   core::parallel_for(static_cast<std::size_t>(bands), bands, [&](std::size_t band) {
+    Engagement* seen = engagement ? &per_band[band] : nullptr;
     const int ty0 = cell_ty0 + static_cast<int>(band) * rows / bands;
     const int ty1 = cell_ty0 + static_cast<int>(band + 1) * rows / bands;
     std::vector<Piece> pieces;
     std::vector<const Piece*> active;  // the pieces that can reach below the stock of the current tile
     std::size_t counted = 0;
-    for (const ToolPosition& pos : positions) {
+    for (std::size_t index = 0; index < positions.size(); ++index) {
+      const ToolPosition& pos = positions[index];
+      double removed = 0.0;  // the deepest removal of this position in the band
       if (++counted % kPositionsPerPoll == 0) {  // a few milliseconds of work
         execution.check_stop();
         execution.add_done(kPositionsPerPoll);
@@ -341,7 +352,13 @@ void cut_cells(HeightField& f, const toolpath::Tool& tool, std::span<const ToolP
               for (int ix = first; ix <= last; ++ix) {
                 const double x = f.x_of(ix);
                 const double e2 = (x - cx) * (x - cx) + dy2;
-                if (e2 < R2) row[ix] = std::min(row[ix], pos.center_mm.z() - end_below(e2));
+                if (e2 < R2) {
+                  const double bottom = pos.center_mm.z() - end_below(e2);
+                  if (bottom < row[ix]) {  // false for NaN: cells outside the face
+                    removed = std::max(removed, row[ix] - bottom);
+                    row[ix] = bottom;
+                  }
+                }
               }
             }
             for (int iy = iy0; iy < iy1; ++iy) {
@@ -357,6 +374,7 @@ void cut_cells(HeightField& f, const toolpath::Tool& tool, std::span<const ToolP
             for (int ix = ix0; ix < ix1; ++ix) {
               double& z = f.z_mm[cell_index(ix, iy)];
               if (std::isnan(z)) continue;
+              const double before = z;
               const double x = f.x_of(ix);
               const double y = f.y_of(iy);
               const double e2 = (x - cx) * (x - cx) + (y - cy) * (y - cy);
@@ -364,14 +382,26 @@ void cut_cells(HeightField& f, const toolpath::Tool& tool, std::span<const ToolP
               for (const Piece* p : active) {
                 if (p->z_low < z && !misses(*p, x, y)) z = std::min(z, lowest_on_piece(*p, x, y));
               }
+              removed = std::max(removed, before - z);
               new_max = std::max(new_max, z);
             }
           }
           tmax = new_max;
         }
       }
+      if (seen && removed > 0.0) {
+        seen->cut[index] = 1;
+        seen->deepest_mm = std::max(seen->deepest_mm, removed);
+      }
     }
   }, 1);  // one band per chunk: with the default chunk every band would run on one thread
+  if (engagement) {
+    engagement->cut.assign(positions.size(), 0);
+    for (const Engagement& e : per_band) {
+      for (std::size_t i = 0; i < positions.size(); ++i) engagement->cut[i] |= e.cut[i];
+      engagement->deepest_mm = std::max(engagement->deepest_mm, e.deepest_mm);
+    }
+  }
 }
 
 }  // namespace
@@ -401,7 +431,10 @@ CutStats cut(HeightField& f, const toolpath::Tool& tool, std::vector<ToolPositio
   const detail::CellRect all{0, f.nx, 0, f.ny};
   const int g = o.use_symmetry ? detail::rotation_order(f, kSymmetryTolerance_mm) : 1;
   if (g == 1) {
-    cut_cells(f, tool, positions, all, execution);
+    Engagement seen;
+    cut_cells(f, tool, positions, all, execution, &seen);
+    stats.cutting_positions = static_cast<std::size_t>(std::count(seen.cut.begin(), seen.cut.end(), 1));
+    stats.max_axial_engagement_mm = seen.deepest_mm;
     return stats;
   }
   // The positions the rotation by 360/g maps onto positions of the set form an invariant set: its cut of a cell is

@@ -426,6 +426,11 @@ TEST(RunCommand, RoughingFromTheBlankWithFlatAndBullEndsPostsProgramsThatStayOnT
     EXPECT_TRUE(op["verified"].get<bool>()) << op.dump();
     EXPECT_LE(op["simulated_max_gouge_mm"].get<double>(), 0.01) << op.dump();
     EXPECT_GT(op["simulated_max_left_mm"].get<double>(), 0.05) << op.dump();
+    // No cut deeper along the axis than a layer: (blank top 7 - lowest target 0.2) / layers.
+    EXPECT_LE(op["simulated_max_axial_engagement_mm"].get<double>(), 6.8 / op["layers"].get<double>() + 0.01);
+    EXPECT_GT(op["simulated_removed_mm3"].get<double>(), 5000.0);
+    EXPECT_GT(op["simulated_air_cut_fraction"].get<double>(), 0.0);
+    EXPECT_LT(op["simulated_air_cut_fraction"].get<double>(), 1.0);
     EXPECT_TRUE(op["simulated_max_scallop_mm"].is_null());  // a finishing's figure: none for a roughing
     const auto dev = nlohmann::json::parse(slurp(verified / (op["name"].get<std::string>() + ".deviation.json")));
     EXPECT_EQ(dev["stock_to_leave_mm"], 0.2);

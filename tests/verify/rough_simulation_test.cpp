@@ -58,7 +58,13 @@ TEST(RoughSimulation, TheRoughedCamIsNowhereBelowTheTargetAndNoHigherThanTheTool
     const toolpath::RoughPlan plan = toolpath::plan_rough(cam, blank, tool, ro);
     const SimulationOptions o = window();
     HeightField rough = make_blank(cam, blank, o);
-    cut(rough, tool, positions_along(plan.path, 0.02), o);
+    const CutStats stats = cut(rough, tool, positions_along(plan.path, 0.02), o);
+    // Every position takes at most a layer's depth along the axis: the layers' promise, seen in the material.
+    const double layer = plan.layer_tip_z_mm.front() - plan.layer_tip_z_mm[1];
+    ASSERT_EQ(stats.symmetry_order, 1);
+    EXPECT_LE(stats.max_axial_engagement_mm, layer + 1e-6) << toolpath::shape_name(tool.shape);
+    EXPECT_GT(stats.max_axial_engagement_mm, 0.5 * layer) << toolpath::shape_name(tool.shape);  // a whole layer deep
+    EXPECT_GT(stats.cutting_positions, 1000u);
 
     // What the tool can reach at best: CL points on the target over a raster three times finer than the rings.
     const toolpath::Tool grown = toolpath::grown_tool(tool, ro.stock_to_leave_mm);

@@ -90,6 +90,10 @@ struct CutStats {
   int symmetry_order = 1;              ///< 1: every cell from every position; 2 or 4: a half or a quarter, copied round
   std::size_t periodic_positions = 0;  ///< positions whose rotations by 360°/order are positions too (cut one g-th)
   std::size_t other_positions = 0;     ///< positions that cut every cell (all of them when the order is 1)
+  /// Without the symmetry (order 1), where every position cuts in the given order: the positions that removed
+  /// material, and the deepest removal at one cell by one position (the axial depth of cut) [mm]; 0 with it.
+  std::size_t cutting_positions = 0;
+  double max_axial_engagement_mm = 0.0;
 };
 
 /// Cuts the stock with the tool at every position (the positions must be close enough that the ball's

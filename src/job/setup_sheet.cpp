@@ -106,8 +106,11 @@ json operation_settings_json(const Operation& op) {
           {"feed_mm_per_min", op.feed_mm_per_min},
           {"rapid_mm_per_min", op.rapid_mm_per_min},
           {"spindle_rpm", op.spindle_rpm},
-          {"scallop_mm", op.plan.scallop_mm},
-          {"chord_tolerance_mm", op.plan.chord_tolerance_mm},
+          {"kind", operation_kind_name(op.kind)},
+          // A roughing has no scallop target (null: shown "-"); its chord tolerance is its rings'.
+          {"scallop_mm", op.kind == OperationKind::Rough ? json() : json(op.plan.scallop_mm)},
+          {"chord_tolerance_mm", op.kind == OperationKind::Rough ? op.rough.chord_tolerance_mm : op.plan.chord_tolerance_mm},
+          {"stock_to_leave_mm", op.kind == OperationKind::Rough ? op.rough.stock_to_leave_mm : 0.0},
           {"gouge_tolerance_mm", op.check.gouge_tolerance_mm},
           {"post_tolerance_mm", op.post_tolerance_mm},
           {"axis", kAxes[static_cast<int>(op.axis)]},

@@ -129,4 +129,27 @@ TEST_P(Sheet, LoadsWithoutErrorsListsEveryOperationAndDrawsTheView) {
 
 INSTANTIATE_TEST_SUITE_P(Commands, Sheet, ::testing::Values("run", "verify", "preview"));
 
+TEST(SheetOfARoughing, LoadsWithoutErrorsAndShowsTheRoughingsToleranceAndTools) {
+  const fs::path out = fs::temp_directory_path() / ("helicam-sheet-rough-" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  const auto r = run_command(kExe + " run tests/data/rough-small.toml -q --out " + out.string(), kSource);
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const json report = json::parse(slurp(out / "report.json"));
+  const helicam::test::PageLoad load = helicam::test::load_page(out / "report.html");
+  ASSERT_EQ(load.exit_code, 0);
+  for (const std::string& line : load.console) ADD_FAILURE() << "console: " << line;
+  EXPECT_NE(load.dom.find("data-drawn=\"yes\""), std::string::npos) << "the viewer did not finish drawing";
+  for (const json& op : report["operations"]) {
+    const std::string name = op["name"];
+    EXPECT_EQ(cell(load.dom, name, "poses"), std::to_string(op["poses"].get<int>())) << name;
+    EXPECT_EQ(cell(load.dom, name, "result"), "ok") << name;
+    // No scallop target ("-"), the rings' chord tolerance and the roughing's gouge tolerance [um].
+    EXPECT_EQ(cell(load.dom, name, "tolerances"), "- / 5.000 / 10.000 / 5.000") << name;
+  }
+  for (const char* tool : {"flat4", "bull2"}) {
+    EXPECT_NE(load.dom.find("data-tool=\"" + std::string(tool) + "\""), std::string::npos) << tool;
+  }
+  fs::remove_all(out);
+}
+
 }  // namespace

@@ -272,7 +272,7 @@ void simulate_rough(const Job& job, const Operation& op, const toolpath::Tool& t
   const auto t0 = std::chrono::steady_clock::now();
   // Without the symmetry: every position cuts in the program's order, so what each one removes is its engagement.
   verify::SimulationOptions sim = op.simulation;
-  sim.use_symmetry = false;
+  sim.measure_engagement = true;
   verify::HeightField blank = verify::make_blank(part, *job.stock_of(op.part), sim, execution);
   const auto volume = [&] {
     double sum = 0.0;

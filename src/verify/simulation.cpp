@@ -429,12 +429,16 @@ CutStats cut(HeightField& f, const toolpath::Tool& tool, std::vector<ToolPositio
   stats.other_positions = positions.size();
   if (f.nx <= 0 || f.ny <= 0) return stats;
   const detail::CellRect all{0, f.nx, 0, f.ny};
-  const int g = o.use_symmetry ? detail::rotation_order(f, kSymmetryTolerance_mm) : 1;
-  if (g == 1) {
+  if (o.measure_engagement) {
     Engagement seen;
     cut_cells(f, tool, positions, all, execution, &seen);
     stats.cutting_positions = static_cast<std::size_t>(std::count(seen.cut.begin(), seen.cut.end(), 1));
     stats.max_axial_engagement_mm = seen.deepest_mm;
+    return stats;
+  }
+  const int g = o.use_symmetry ? detail::rotation_order(f, kSymmetryTolerance_mm) : 1;
+  if (g == 1) {
+    cut_cells(f, tool, positions, all, execution);
     return stats;
   }
   // The positions the rotation by 360/g maps onto positions of the set form an invariant set: its cut of a cell is

@@ -56,12 +56,12 @@ TEST(RoughSimulation, TheRoughedCamIsNowhereBelowTheTargetAndNoHigherThanTheTool
     ro.stock_to_leave_mm = 0.2;
     ro.chord_tolerance_mm = 2e-3;
     const toolpath::RoughPlan plan = toolpath::plan_rough(cam, blank, tool, ro);
-    const SimulationOptions o = window();
+    SimulationOptions o = window();
+    o.measure_engagement = true;
     HeightField rough = make_blank(cam, blank, o);
     const CutStats stats = cut(rough, tool, positions_along(plan.path, 0.02), o);
     // Every position takes at most a layer's depth along the axis: the layers' promise, seen in the material.
     const double layer = plan.layer_tip_z_mm.front() - plan.layer_tip_z_mm[1];
-    ASSERT_EQ(stats.symmetry_order, 1);
     EXPECT_LE(stats.max_axial_engagement_mm, layer + 1e-6) << toolpath::shape_name(tool.shape);
     EXPECT_GT(stats.max_axial_engagement_mm, 0.5 * layer) << toolpath::shape_name(tool.shape);  // a whole layer deep
     EXPECT_GT(stats.cutting_positions, 1000u);

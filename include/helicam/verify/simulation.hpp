@@ -40,6 +40,9 @@ struct SimulationOptions {
   /// Use the face's rotational symmetry (see cut); false computes every cell from every position (the reference
   /// the tests compare with).
   bool use_symmetry = true;
+  /// Measure what each position removes (CutStats: cutting positions, axial depth of cut): every position then cuts
+  /// every cell in the given order (no symmetry), and cut keeps a byte per position and thread.
+  bool measure_engagement = false;
 };
 
 /// The stock: heights at cell centres over the square that holds the annulus; cells outside the annulus
@@ -90,8 +93,8 @@ struct CutStats {
   int symmetry_order = 1;              ///< 1: every cell from every position; 2 or 4: a half or a quarter, copied round
   std::size_t periodic_positions = 0;  ///< positions whose rotations by 360°/order are positions too (cut one g-th)
   std::size_t other_positions = 0;     ///< positions that cut every cell (all of them when the order is 1)
-  /// Without the symmetry (order 1), where every position cuts in the given order: the positions that removed
-  /// material, and the deepest removal at one cell by one position (the axial depth of cut) [mm]; 0 with it.
+  /// With SimulationOptions::measure_engagement (every position cuts in the given order): the positions that removed
+  /// material, and the deepest removal at one cell by one position (the axial depth of cut) [mm]; 0 without.
   std::size_t cutting_positions = 0;
   double max_axial_engagement_mm = 0.0;
 };

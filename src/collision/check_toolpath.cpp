@@ -99,9 +99,8 @@ Evaluator::Evaluator(const GougeChecker& checker, const toolpath::Tool& tool, co
 }
 
 void Evaluator::check_vertical(const Pose& pose, std::size_t index) const {
-  constexpr double kTolerance = 1e-9;  // of the unit axis' x and y
   const Vec a = pose.axis.normalized();
-  if (ball_ || (std::abs(a.x()) <= kTolerance && std::abs(a.y()) <= kTolerance && a.z() > 0.0)) return;
+  if (ball_ || toolpath::along_part_axis(a)) return;
   throw core::InvalidInput({problem(
       "tool.shape", static_cast<double>(index),
       fmt::format("a {} end is checked with its axis along the part axis (+z, 4-axis); pose {} has the axis ({}, {}, {}): "
@@ -588,7 +587,7 @@ GougeReport check_toolpath(const GougeChecker& checker, const toolpath::Toolpath
   for (std::size_t i = 0; i < path.poses.size(); ++i) ev.check_vertical(path.poses[i], i);
 
   GougeReport report;
-  const double s_ball = end_sample_spacing_mm(toolpath::grown_tool(tool, options.stock_to_leave_mm), options);
+  const double s_ball = end_sample_spacing_mm(ev.tool(), options);
   const double s_body = 2.0 * options.body_motion_miss_mm;
   report.ball_sample_spacing_mm = s_ball;
   report.body_sample_step_mm = options.check_bodies ? s_body : 0.0;

@@ -31,6 +31,8 @@ class Evaluator {
   /// distance is what the bound is about), the tool radius for a flat or bull end (every point of it) [mm].
   double end_reach_mm() const { return ball_ ? 0.0 : radius_; }
   const CheckOptions& options() const { return options_; }
+  /// The tool as checked: grown by options().stock_to_leave_mm (toolpath::grown_tool).
+  const toolpath::Tool& tool() const { return tool_; }
   const GougeChecker& checker() const { return *checker_; }
   /// For a flat or bull end: throws core::InvalidInput ("tool.shape") when a pose's axis is not +z (to 1e-9).
   void check_vertical(const toolpath::Pose& pose, std::size_t index) const;

@@ -48,6 +48,11 @@ std::vector<Pose> sample_screw(const Pose& start, const ScrewMove& screw, int st
   return out;
 }
 
+bool along_part_axis(const Eigen::Vector3d& axis) {
+  constexpr double kTolerance = 1e-9;
+  return std::abs(axis.x()) <= kTolerance && std::abs(axis.y()) <= kTolerance && axis.z() > 0.0;
+}
+
 double cl_height_mm(const Toolpath& path) {
   Tool end;
   end.shape = path.shape;

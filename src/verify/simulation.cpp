@@ -11,6 +11,7 @@
 #include "helicam/core/error.hpp"
 #include "helicam/core/parallel.hpp"
 #include "helicam/core/units.hpp"
+#include "helicam/toolpath/toolpath.hpp"
 #include "grid_symmetry.hpp"
 
 namespace helicam::verify {
@@ -22,8 +23,6 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 /// Heights and positions that agree to this are the same for the rotational symmetry of the cut [mm]: 1 pm,
 /// a thousandth of the 0.001 um the reports print.
 constexpr double kSymmetryTolerance_mm = 1e-9;
-/// A flat or bull end's axis may differ from +z by this much in x and y (unit vector) [-].
-constexpr double kVerticalAxisTolerance = 1e-9;
 
 void check(const SimulationOptions& o) {
   std::vector<core::Diagnostic> p;
@@ -416,7 +415,7 @@ CutStats cut(HeightField& f, const toolpath::Tool& tool, std::vector<ToolPositio
   if (tool.shape != toolpath::ToolShape::Ball) {
     for (std::size_t i = 0; i < positions.size(); ++i) {
       const Eigen::Vector3d a = positions[i].axis.normalized();
-      if (!(std::abs(a.x()) <= kVerticalAxisTolerance && std::abs(a.y()) <= kVerticalAxisTolerance && a.z() > 0.0)) {
+      if (!toolpath::along_part_axis(a)) {
         throw core::InvalidInput({core::problem(
             "tool.shape", static_cast<double>(i),
             fmt::format("a {} end is simulated with its axis along the part axis (+z); position {} has the axis ({}, {}, "

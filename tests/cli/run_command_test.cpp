@@ -388,6 +388,9 @@ TEST(RunCommand, RoughingFromTheBlankWithFlatAndBullEndsPostsProgramsThatStayOnT
     EXPECT_EQ(op["stock_to_leave_mm"].get<double>(), 0.2);
     EXPECT_EQ(op["gouge_events"].get<int>(), 0);
     EXPECT_EQ(op["verified"].get<bool>(), false);
+    for (const char* finishing : {"scallop_target_mm", "min_band_fraction", "max_root_residual_mm"}) {
+      EXPECT_TRUE(op[finishing].is_null()) << finishing;  // not a roughing's figure: absent, not 0
+    }
   }
   // The tips never go below the target: the design's roots (z = 0) plus the stock to leave, less the gouge tolerance.
   for (const char* program : {"cam_rough.ngc", "gear_rough.ngc"}) {

@@ -93,6 +93,10 @@ struct Toolpath {
   std::vector<PassInfo> passes;
 };
 
+/// Whether a unit tool axis is the part axis +z, to 1e-9 in x and y: the only axis a flat or bull end is checked and
+/// simulated with (4-axis).
+bool along_part_axis(const Eigen::Vector3d& axis);
+
 /// The CL point's height above the tool tip for the end the path is planned for [mm]: R for a ball, 0 for a flat
 /// end, the corner radius for a bull nose (toolpath::corner_radius_of). Posts and simulations place the tip with it.
 double cl_height_mm(const Toolpath& path);

@@ -35,15 +35,16 @@ std::string summary_table(const job::Job& job, const std::string& out_dir, const
   }
   bool any = false, any_rough = false;
   for (const job::OperationSummary& s : result.operations) {
-    any = any || (s.verified && s.kind != "rough");
-    any_rough = any_rough || (s.verified && s.kind == "rough");
+    any = any || (s.verified && s.kind == "finish");
+    any_rough = any_rough || (s.verified && s.kind != "finish");
   }
   if (any_rough) {
-    out += fmt::format("  simulated roughing, against its target (the design + the stock to leave):\n  {:<16} {:>12} {:>12} "
+    out += fmt::format("  simulated roughing and semi-finishing, against the target (the design + the stock to leave):\n"
+                       "  {:<16} {:>12} {:>12} "
                        "{:>12} {:>14} {:>9} {:>13} {:>8}\n",
                        "operation", "below", "most left", "mean left", "removed", "air cut", "depth of cut", "time");
     for (const job::OperationSummary& s : result.operations) {
-      if (!s.verified || s.kind != "rough") continue;
+      if (!s.verified || s.kind == "finish") continue;
       out += fmt::format("  {:<16} {:>9.3f} um {:>9.4f} mm {:>9.4f} mm {:>10.0f} mm3 {:>8.1f}% {:>10.3f} mm {:>6.1f} s\n",
                          s.name, 1e3 * s.sim_max_gouge_mm, s.sim_max_left_mm, s.sim_mean_left_mm, s.sim_removed_mm3,
                          100.0 * s.sim_air_cut_fraction, s.sim_max_axial_engagement_mm, s.sim_seconds);
@@ -53,7 +54,7 @@ std::string summary_table(const job::Job& job, const std::string& out_dir, const
     out += fmt::format("  simulated cut:\n  {:<16} {:>10} {:>12} {:>12} {:>14} {:>12} {:>8}\n", "operation", "gouge",
                        "max scallop", "mean scallop", "root residual", "uncut band", "time");
     for (const job::OperationSummary& s : result.operations) {
-      if (!s.verified || s.kind == "rough") continue;
+      if (!s.verified || s.kind != "finish") continue;
       out += fmt::format("  {:<16} {:>7.3f} um {:>9.3f} um {:>9.3f} um {:>8.4f} mm{} {:>8.3f} mm2 {:>6.1f} s\n", s.name,
                          1e3 * s.sim_max_gouge_mm, 1e3 * s.sim_max_scallop_mm, 1e3 * s.sim_mean_scallop_mm,
                          s.sim_root_residual_mm, s.sim_root_residual_capped ? "+" : " ", s.sim_uncut_band_area_mm2,

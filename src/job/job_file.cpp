@@ -291,7 +291,7 @@ void read_plan_keys(TableReader& t, const toml::table& table, const Job& job, Op
 /// to leave, with a gouge tolerance and motion sampling fit for a roughing (the keys a finishing reads are refused).
 void read_rough_keys(TableReader& t, const toml::table& table, Operation& op) {
   for (const std::string& key : kFinishKeys) {
-    if (table.get(key)) t.reject(key.c_str(), "applies only with kind = \"finish\"");
+    if (table.get(key)) t.reject(key.c_str(), "applies only with kind = \"finish\" or \"semi_finish\"");
   }
   toolpath::RoughOptions& r = op.rough;
   r.stepdown_mm = t.number_in("stepdown_mm", "the largest depth of a layer", toolpath::kMinTolerance_mm,
@@ -420,21 +420,37 @@ std::vector<Operation> read_operations(const toml::array* tables, const Job& job
       for (const NamedTool& candidate : job.tools) names += (names.empty() ? "\"" : ", \"") + candidate.name + "\"";
       t.reject("tool", fmt::format("no [[tool]] has this name; the job's tools: {}", names.empty() ? "none" : names));
     }
-    if (const auto kind = t.choice("kind", {"finish", "rough"})) {
-      op.kind = *kind == "rough" ? OperationKind::Rough : OperationKind::Finish;
+    if (const auto kind = t.choice("kind", {"finish", "rough", "semi_finish"})) {
+      op.kind = *kind == "rough" ? OperationKind::Rough : *kind == "finish" ? OperationKind::Finish : OperationKind::SemiFinish;
     }
-    const bool finish = op.kind == OperationKind::Finish;
+    // A finishing and a semi-finishing plan ball passes on the flanks (the semi-finishing on the design offset by its
+    // stock to leave); a roughing plans layers.
+    const bool finish = op.kind != OperationKind::Rough;
+    const bool semi = op.kind == OperationKind::SemiFinish;
     // A finishing plans ball contacts (toolpath::plan_finishing): a flat or bull end is refused; a roughing takes any.
     const bool ball = tool && tool->tool.shape == toolpath::ToolShape::Ball;
     if (finish && tool && !ball) {
-      t.reject("tool", fmt::format("tool \"{}\" has shape = \"{}\"; a finishing operation (strategy \"helix\" or "
+      t.reject("tool", fmt::format("tool \"{}\" has shape = \"{}\"; a {} operation (strategy \"helix\" or "
                                    "\"radial\") plans ball contacts: allowed: a [[tool]] with shape = \"ball\", or "
                                    "kind = \"rough\"",
-                                   tool->name, toolpath::shape_name(tool->tool.shape)));
+                                   tool->name, toolpath::shape_name(tool->tool.shape), semi ? "semi-finishing" : "finishing"));
     }
     if (finish) {
       for (const std::string& key : kRoughKeys) {
-        if (table->get(key)) t.reject(key.c_str(), "applies only with kind = \"rough\"");
+        if (semi && key == "stock_to_leave_mm") continue;
+        if (table->get(key)) {
+          t.reject(key.c_str(), key == "stock_to_leave_mm"
+                                    ? "a finishing leaves none; allowed with kind = \"rough\" or \"semi_finish\""
+                                    : "applies only with kind = \"rough\"");
+        }
+      }
+      if (semi) {
+        op.plan.scallop_mm = kDefaultSemiScallop_mm;
+        op.plan.chord_tolerance_mm = kDefaultSemiChordTolerance_mm;
+        op.check.gouge_tolerance_mm = kDefaultSemiGougeTolerance_mm;
+        op.check.stock_to_leave_mm = t.number_in("stock_to_leave_mm", "the material left above the design for the finish",
+                                                 toolpath::kMinTolerance_mm, kMaxStockAllowance_mm, "mm")
+                                         .value_or(kDefaultSemiStock_mm);
       }
       read_plan_keys(t, *table, job, op);
     } else {
@@ -751,7 +767,14 @@ Job parse_job(std::string_view text, const std::string& source, const std::vecto
   return job;
 }
 
-std::string operation_kind_name(OperationKind kind) { return kind == OperationKind::Rough ? "rough" : "finish"; }
+std::string operation_kind_name(OperationKind kind) {
+  switch (kind) {
+    case OperationKind::Rough: return "rough";
+    case OperationKind::SemiFinish: return "semi_finish";
+    case OperationKind::Finish: break;
+  }
+  return "finish";
+}
 
 bool valid_name(const std::string& name) {
   return !name.empty() && name.size() <= 100 && name[0] != '.' && std::all_of(name.begin(), name.end(), [](char c) {

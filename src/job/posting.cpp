@@ -31,7 +31,10 @@ ToolpathOrigin origin_of(const Job& job, const Operation& op) {
                                    "path {} mm",
                                    op.rough.stock_to_leave_mm, op.rough.stepdown_mm, op.rough.chord_tolerance_mm,
                                    op.check.gouge_tolerance_mm, op.post_tolerance_mm, *o.path_tolerance_mm)
-                     : fmt::format("scallop {} mm, chord {} mm, gouge {} mm, post tip {} mm, path {} mm",
+                     : fmt::format("{}scallop {} mm, chord {} mm, gouge {} mm, post tip {} mm, path {} mm",
+                                   op.kind == OperationKind::SemiFinish
+                                       ? fmt::format("stock to leave {} mm, ", op.check.stock_to_leave_mm)
+                                       : std::string(),
                                    op.plan.scallop_mm, op.plan.chord_tolerance_mm, op.check.gouge_tolerance_mm,
                                    op.post_tolerance_mm, *o.path_tolerance_mm);
   o.tool_shape = job.tool_of(op);

@@ -28,6 +28,7 @@
 #include "helicam/preview/job_preview.hpp"
 #include "helicam/verify/band.hpp"
 #include "helicam/verify/positions.hpp"
+#include "helicam/verify/program_cut.hpp"
 #include "helicam/verify/simulation.hpp"
 #include "staging.hpp"
 
@@ -102,7 +103,9 @@ json summary_json(const OperationSummary& s, const fs::path& staged) {
   const auto simulated = [&](auto value) { return s.verified ? json(value) : json(); };
   // Nor is a figure of a program that was never posted (an operation whose check failed).
   const auto posted = [&](auto value) { return s.posted ? json(value) : json(); };
-  const bool rough = s.kind == "rough";  // a roughing's figures are against its target, a finishing's against the band
+  const bool rough = s.kind == "rough";  // a roughing has layers and rings, no band
+  // A roughing's and a semi-finishing's simulated figures are against their target, a finishing's against the band.
+  const bool to_target = s.kind != "finish";
   return {{"name", s.name},
           {"part", s.part},
           {"kind", s.kind},
@@ -140,16 +143,18 @@ json summary_json(const OperationSummary& s, const fs::path& staged) {
           {"cycle_time_min", posted(s.cycle_time_min)},
           {"verified", s.verified},
           {"simulated_max_gouge_mm", simulated(s.sim_max_gouge_mm)},
-          {"simulated_max_scallop_mm", rough ? json() : simulated(s.sim_max_scallop_mm)},
-          {"simulated_mean_scallop_mm", rough ? json() : simulated(s.sim_mean_scallop_mm)},
-          {"simulated_root_residual_mm", rough ? json() : simulated(s.sim_root_residual_mm)},
-          {"simulated_root_residual_capped", rough ? json() : simulated(s.sim_root_residual_capped)},
-          {"simulated_uncut_band_area_mm2", rough ? json() : simulated(s.sim_uncut_band_area_mm2)},
-          {"simulated_max_left_mm", rough ? simulated(s.sim_max_left_mm) : json()},
-          {"simulated_mean_left_mm", rough ? simulated(s.sim_mean_left_mm) : json()},
-          {"simulated_removed_mm3", rough ? simulated(s.sim_removed_mm3) : json()},
-          {"simulated_air_cut_fraction", rough ? simulated(s.sim_air_cut_fraction) : json()},
-          {"simulated_max_axial_engagement_mm", rough ? simulated(s.sim_max_axial_engagement_mm) : json()},
+          {"simulated_max_scallop_mm", to_target ? json() : simulated(s.sim_max_scallop_mm)},
+          {"simulated_mean_scallop_mm", to_target ? json() : simulated(s.sim_mean_scallop_mm)},
+          {"simulated_root_residual_mm", to_target ? json() : simulated(s.sim_root_residual_mm)},
+          {"simulated_root_residual_capped", to_target ? json() : simulated(s.sim_root_residual_capped)},
+          {"simulated_uncut_band_area_mm2", to_target ? json() : simulated(s.sim_uncut_band_area_mm2)},
+          {"simulated_max_left_mm", to_target ? simulated(s.sim_max_left_mm) : json()},
+          {"simulated_mean_left_mm", to_target ? simulated(s.sim_mean_left_mm) : json()},
+          {"simulated_removed_mm3", to_target ? simulated(s.sim_removed_mm3) : json()},
+          {"simulated_air_cut_fraction", to_target ? simulated(s.sim_air_cut_fraction) : json()},
+          {"simulated_max_axial_engagement_mm", to_target ? simulated(s.sim_max_axial_engagement_mm) : json()},
+          {"simulated_material_from", s.verified ? json(s.material_from) : json()},
+          {"simulated_rapid_hits", simulated(s.sim_rapid_hits)},
           {"files", files}};
 }
 
@@ -204,20 +209,80 @@ void write_deviation(const Operation& op, const json& report, const verify::Heig
                                                             upper_scale_mm, sheet.options()));
 }
 
+/// A part's material model through the job's simulated operations: each cuts what the ones before it left.
+struct Material {
+  verify::HeightField field;
+  std::string from;            ///< what it is now: "blank", "design + verify_allowance_mm", or the last operation's name
+  bool assumed = false;        ///< it began as the design + an allowance (no roughing): an uncut root is at least that
+  double resolution_mm = 0.0;  ///< the coarsest grid it was cut on [mm]
+};
+using Materials = std::map<surface::PartKind, Material>;
+
+/// The part's material model as `op` finds it, on op's grid. The first simulated operation of a part begins it: a
+/// roughing from the part's [[stock]], any other from the design plus its verify_allowance_mm (a part assumed finished
+/// to that before it). A model of another grid is carried over by verify::resample.
+Material& material_for(const Job& job, const Operation& op, const surface::PartFaces& part, Materials& materials,
+                       const core::Execution& execution) {
+  auto it = materials.find(op.part);
+  if (it == materials.end()) {
+    Material fresh;
+    if (op.kind == OperationKind::Rough) {
+      fresh.field = verify::make_blank(part, *job.stock_of(op.part), op.simulation, execution);
+      fresh.from = "blank";
+    } else {
+      fresh.field = verify::make_stock(part, op.simulation, execution);
+      fresh.from = "design + verify_allowance_mm";
+      fresh.assumed = true;
+    }
+    fresh.resolution_mm = op.simulation.cell_mm;
+    it = materials.emplace(op.part, std::move(fresh)).first;
+  } else if (it->second.field.cell_mm != op.simulation.cell_mm) {
+    it->second.field = verify::resample(it->second.field, part, op.simulation, execution);
+    it->second.resolution_mm = std::max(it->second.resolution_mm, op.simulation.cell_mm);
+  }
+  return it->second;
+}
+
+/// The program's motion as the machine runs it: the program as posted (with the tool length it was posted with), its
+/// joints interpolated block to block, through its forward kinematics.
+verify::ProgramMotion machine_motion(const Operation& op, const toolpath::Tool& tool, const post::MachineProgram& program,
+                                     double step_mm, double rise_mm, const core::Execution& execution) {
+  const double tool_length_mm = toolpath::overall_length_mm(tool);  // as post_settings gives it to the post
+  return verify::positions_along(program, op.machine, toolpath::corner_radius_of(tool), step_mm, tool_length_mm,
+                                 execution, rise_mm);
+}
+
+/// Fails the operation on a rapid that meets material (the first in program order) and lists every one for the report.
+json rapid_hits_json(const verify::ProgramCut& cut, const Material& before, OperationSummary& s) {
+  json hits = json::array();
+  for (const verify::RapidHit& h : cut.rapid_hits) {
+    hits.push_back({{"motion_block", h.block + 1}, {"cl_point_mm", {h.center_mm.x(), h.center_mm.y(), h.center_mm.z()}},
+                    {"depth_mm", h.depth_mm}});
+  }
+  s.sim_rapid_hits = static_cast<int>(cut.rapid_hits.size());
+  if (s.ok && !cut.rapid_hits.empty()) {
+    const verify::RapidHit& h = cut.rapid_hits.front();
+    s.ok = false;
+    s.error = fmt::format("a rapid (G0: the program's motion block {}, counted from 1) meets {:.3f} mm of the material "
+                          "left by {} at CL ({:.3f}, {:.3f}, {:.3f}) mm",
+                          h.block + 1, h.depth_mm, before.from, h.center_mm.x(), h.center_mm.y(), h.center_mm.z());
+  }
+  return hits;
+}
+
 /// Simulates the operation's cut, adds its figures to the summary, writes the deviation report.
 void simulate(const Operation& op, const toolpath::Tool& tool, const surface::PartFaces& part,
-              const post::MachineProgram& program, const core::Execution& execution, OperationSummary& s,
-              Staging& staging, SheetBuilder& sheet) {
+              const post::MachineProgram& program, Material& material, const core::Execution& execution,
+              OperationSummary& s, Staging& staging, SheetBuilder& sheet) {
   const auto t0 = std::chrono::steady_clock::now();
   const double R = tool.radius_mm;
-  verify::HeightField stock = verify::make_stock(part, op.simulation, execution);
-  // What the machine does: the program as posted (with the tool length it was posted with), its joints
-  // interpolated block to block, through its forward kinematics.
-  const double tool_length_mm = toolpath::overall_length_mm(tool);  // as post_settings gives it to the post
+  verify::HeightField& stock = material.field;
+  s.material_from = material.from;
   const double step_mm = verify::motion_step_mm(R, kMotionSamplingErrorMm);
-  const verify::CutStats cut = verify::cut(
-      stock, tool, verify::positions_along(program, op.machine, R, step_mm, tool_length_mm, execution), op.simulation,
-      execution);
+  const verify::ProgramCut program_cut =
+      verify::cut_program(stock, tool, machine_motion(op, tool, program, step_mm, core::unbounded, execution),
+                          op.simulation, op.check.gouge_tolerance_mm, execution);
+  const verify::CutStats& cut = program_cut.stats;
   const double r0 = op.plan.r_min_mm.value_or(part.r_inner_mm);
   const double r1 = op.plan.r_max_mm.value_or(part.r_outer_mm);
   // The regions are a temporary: freed once the deviation is measured.
@@ -230,10 +295,11 @@ void simulate(const Operation& op, const toolpath::Tool& tool, const surface::Pa
   s.sim_max_scallop_mm = d.max_scallop_mm;
   s.sim_mean_scallop_mm = d.mean_scallop_mm;
   s.sim_root_residual_mm = d.max_outside_band_mm;
-  s.sim_root_residual_capped = d.outside_band_capped;
+  s.sim_root_residual_capped = d.outside_band_capped && material.assumed;
   s.sim_uncut_band_area_mm2 = d.uncut_band_area_mm2;
   s.sim_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double scallop_limit = op.plan.scallop_mm + simulation_error_mm(op.simulation, R);
+  const json rapids = rapid_hits_json(program_cut, material, s);
   if (s.ok && d.max_gouge_mm > op.check.gouge_tolerance_mm) {
     s.ok = false;
     s.error = fmt::format("simulated gouge {:.3f} um exceeds the gouge tolerance {:.3f} um", 1e3 * d.max_gouge_mm,
@@ -244,6 +310,8 @@ void simulate(const Operation& op, const toolpath::Tool& tool, const surface::Pa
                           1e3 * d.max_scallop_mm, 1e3 * op.plan.scallop_mm);
   }
   const json report = {{"cell_mm", op.simulation.cell_mm},
+                       {"material_from", material.from},
+                       {"material_resolution_mm", material.resolution_mm},
                        {"stock_allowance_mm", op.simulation.stock_allowance_mm},
                        {"cells", d.cells},
                        {"band_cells", d.band_cells},
@@ -253,59 +321,67 @@ void simulate(const Operation& op, const toolpath::Tool& tool, const surface::Pa
                        {"mean_scallop_mm", d.mean_scallop_mm},
                        {"scallop_limit_mm", scallop_limit},
                        {"root_residual_mm", d.max_outside_band_mm},
-                       {"root_residual_capped_by_allowance", d.outside_band_capped},
+                       {"root_residual_capped_by_allowance", s.sim_root_residual_capped},
                        {"uncut_band_cells", d.uncut_band_cells},
                        {"uncut_band_area_mm2", d.uncut_band_area_mm2},
                        {"symmetry_order", cut.symmetry_order},
                        {"periodic_positions", cut.periodic_positions},
-                       {"other_positions", cut.other_positions}};
+                       {"other_positions", cut.other_positions},
+                       {"rapids_checked_in_order", program_cut.rapids_checked_in_order},
+                       {"rapid_hits", rapids}};
   write_deviation(op, report, stock, d.deviation_mm, scallop_limit, s, staging, sheet);
+  material.from = op.name;
 }
 
-/// Simulates a roughing from its part's blank (the program as the machine runs it, with the real tool) and measures
-/// what it leaves against its target, the design offset by the stock to leave: a cut below it by more than the gouge
-/// tolerance fails the operation. The motion is sampled within half the gouge tolerance (the staircase of a flat
+/// Simulates a roughing or a semi-finishing on its part's material model (the program as the machine runs it, with the
+/// real tool) and measures what it leaves against its target, the design offset by the stock to leave: a cut below it
+/// by more than the gouge tolerance fails the operation. The motion is sampled within half the gouge tolerance (the staircase of a flat
 /// bottom, the cusp of the end along the motion).
-void simulate_rough(const Job& job, const Operation& op, const toolpath::Tool& tool, const surface::PartFaces& part,
-                    const post::MachineProgram& program, const core::Execution& execution, OperationSummary& s,
-                    Staging& staging, SheetBuilder& sheet) {
+void simulate_to_target(const Operation& op, const toolpath::Tool& tool, const surface::PartFaces& part,
+                    const post::MachineProgram& program, Material& material, const core::Execution& execution,
+                    OperationSummary& s, Staging& staging, SheetBuilder& sheet) {
   const auto t0 = std::chrono::steady_clock::now();
   // Without the symmetry: every position cuts in the program's order, so what each one removes is its engagement.
   verify::SimulationOptions sim = op.simulation;
   sim.measure_engagement = true;
-  verify::HeightField blank = verify::make_blank(part, *job.stock_of(op.part), sim, execution);
+  verify::HeightField& field = material.field;
+  s.material_from = material.from;
   const auto volume = [&] {
     double sum = 0.0;
-    for (const double z : blank.z_mm) sum += std::isnan(z) ? 0.0 : z;
-    return sum * blank.cell_mm * blank.cell_mm;
+    for (const double z : field.z_mm) sum += std::isnan(z) ? 0.0 : z;
+    return sum * field.cell_mm * field.cell_mm;
   };
   const double before_mm3 = volume();
+  const std::vector<float> before(field.z_mm.begin(), field.z_mm.end());  // what this operation is measured on
   const double error_mm = 0.5 * op.check.gouge_tolerance_mm;
   const double curvature_radius = tool.shape == toolpath::ToolShape::Flat ? tool.radius_mm : toolpath::corner_radius_of(tool);
   const double step_mm = verify::motion_step_mm(curvature_radius, error_mm);
-  const double tool_length_mm = toolpath::overall_length_mm(tool);  // as post_settings gives it to the post
-  std::vector<verify::ToolPosition> positions = verify::positions_along(
-      program, op.machine, toolpath::corner_radius_of(tool), step_mm, tool_length_mm, execution, error_mm);
-  const std::size_t n_positions = positions.size();
-  const verify::CutStats cut = verify::cut(blank, tool, std::move(positions), sim, execution);
+  verify::ProgramMotion motion = machine_motion(op, tool, program, step_mm, error_mm, execution);
+  const std::size_t n_positions = motion.positions.size();
+  const verify::ProgramCut program_cut =
+      verify::cut_program(field, tool, std::move(motion), sim, op.check.gouge_tolerance_mm, execution);
+  const verify::CutStats& cut = program_cut.stats;
   s.sim_removed_mm3 = before_mm3 - volume();
   s.sim_air_cut_fraction = n_positions ? 1.0 - static_cast<double>(cut.cutting_positions) / static_cast<double>(n_positions) : 0.0;
   s.sim_max_axial_engagement_mm = cut.max_axial_engagement_mm;
-  const verify::TargetDeviation d = verify::deviation_from_target(blank, part, op.rough.stock_to_leave_mm, execution);
+  const verify::TargetDeviation d = verify::deviation_from_target(field, part, op.check.stock_to_leave_mm, &before, execution);
   s.verified = true;
   s.sim_max_gouge_mm = std::max(0.0, -d.min_mm);
   s.sim_max_left_mm = d.max_mm;
   s.sim_mean_left_mm = d.mean_mm;
   s.sim_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const json rapids = rapid_hits_json(program_cut, material, s);
   if (s.ok && s.sim_max_gouge_mm > op.check.gouge_tolerance_mm) {
     s.ok = false;
     s.error = fmt::format("simulated cut {:.3f} um below the target (the design + {} mm) at ({:.3f}, {:.3f}) mm exceeds "
                           "the gouge tolerance {:.3f} um",
-                          1e3 * s.sim_max_gouge_mm, op.rough.stock_to_leave_mm, d.min_xy.x(), d.min_xy.y(),
+                          1e3 * s.sim_max_gouge_mm, op.check.stock_to_leave_mm, d.min_xy.x(), d.min_xy.y(),
                           1e3 * op.check.gouge_tolerance_mm);
   }
   const json report = {{"relative_to", "target: the design offset by stock_to_leave_mm"},
-                       {"stock_to_leave_mm", op.rough.stock_to_leave_mm},
+                       {"material_from", material.from},
+                       {"material_resolution_mm", material.resolution_mm},
+                       {"stock_to_leave_mm", op.check.stock_to_leave_mm},
                        {"cell_mm", op.simulation.cell_mm},
                        {"motion_step_mm", step_mm},
                        {"motion_rise_mm", error_mm},
@@ -319,8 +395,11 @@ void simulate_rough(const Job& job, const Operation& op, const toolpath::Tool& t
                        {"positions", n_positions},
                        {"cutting_positions", cut.cutting_positions},
                        {"air_cut_fraction", s.sim_air_cut_fraction},
-                       {"max_axial_engagement_mm", s.sim_max_axial_engagement_mm}};
-  write_deviation(op, report, blank, d.deviation_mm, op.rough.stock_to_leave_mm, s, staging, sheet);
+                       {"max_axial_engagement_mm", s.sim_max_axial_engagement_mm},
+                       {"rapids_checked_in_order", program_cut.rapids_checked_in_order},
+                       {"rapid_hits", rapids}};
+  write_deviation(op, report, field, d.deviation_mm, op.check.stock_to_leave_mm, s, staging, sheet);
+  material.from = op.name;
 }
 
 /// The origin the operation's toolpath file carries and its program is posted from: origin_of() and the setup
@@ -411,7 +490,17 @@ bool plan_finish(const Job& job, const Operation& op, const collision::GougeChec
     plan.axis = search;
   }
   steps.begin("plan " + op.name);
-  toolpath::PlanResult planned = plan_within(job.limits, op.name, checker.part(), tool, plan, execution);
+  // A semi-finishing plans for the ball grown by its stock to leave, whose centre on the design is the ball's on the
+  // design offset by it; the path then carries the real ball, its contacts moved onto the offset surface.
+  const double s_mm = op.check.stock_to_leave_mm;
+  toolpath::PlanResult planned =
+      plan_within(job.limits, op.name, checker.part(), s_mm > 0.0 ? toolpath::grown_tool(tool, s_mm) : tool, plan, execution);
+  if (s_mm > 0.0) {
+    planned.path.ball_radius_mm = tool.radius_mm;
+    for (toolpath::Pose& p : planned.path.poses) {
+      if (p.flank >= 0) p.contact_mm = p.center_mm + (p.contact_mm - p.center_mm) * (tool.radius_mm / (tool.radius_mm + s_mm));
+    }
+  }
   for (const auto& p : planned.problems) s.findings.push_back(core::format(p));
   s.min_band_fraction = 1.0;
   for (const auto& f : planned.reach.flanks) s.min_band_fraction = std::min(s.min_band_fraction, f.min_fraction);
@@ -424,6 +513,7 @@ bool plan_finish(const Job& job, const Operation& op, const collision::GougeChec
   s.passes = planned.stats.passes;
   s.scallop_target_mm = op.plan.scallop_mm;
   s.stepover_mm = planned.stats.stepover_mm;
+  s.stock_to_leave_mm = s_mm;
   checked = collision::respond(checker, planned.path, tool, op.check, op.response, plan.linking, execution);
   return true;
 }
@@ -451,10 +541,8 @@ bool plan_roughing(const Job& job, const Operation& op, const collision::GougeCh
   s.stepover_mm = planned.stepover_mm;
   s.layers = static_cast<int>(planned.layer_tip_z_mm.size());
   s.rings = static_cast<int>(planned.ring_radii_mm.size());
-  s.stock_to_leave_mm = op.rough.stock_to_leave_mm;
-  collision::CheckOptions check = op.check;
-  check.stock_to_leave_mm = op.rough.stock_to_leave_mm;
-  checked.report = collision::check_toolpath(checker, planned.path, tool, check, execution);
+  s.stock_to_leave_mm = op.check.stock_to_leave_mm;
+  checked.report = collision::check_toolpath(checker, planned.path, tool, op.check, execution);
   checked.after = checked.report;
   checked.ok = checked.report.clean();
   if (!checked.ok) checked.error = collision::describe(*checked.report.worst());
@@ -462,8 +550,9 @@ bool plan_roughing(const Job& job, const Operation& op, const collision::GougeCh
   return true;
 }
 
-OperationSummary run_operation(const Job& job, const Operation& op, Checkers& checkers, Staging& staging,
-                               const RunOptions& options, preview::JobPreview& shown, SheetBuilder& sheet, Steps& steps) {
+OperationSummary run_operation(const Job& job, const Operation& op, Checkers& checkers, Materials& materials,
+                               Staging& staging, const RunOptions& options, preview::JobPreview& shown, SheetBuilder& sheet,
+                               Steps& steps) {
   const core::Execution& execution = options.execution;
   OperationSummary s;
   s.name = op.name;
@@ -516,10 +605,11 @@ OperationSummary run_operation(const Job& job, const Operation& op, Checkers& ch
       const post::MachineProgram program = post_operation(job, op, path, options.version, sheet, s, staging);
       if (simulated(op, options)) {
         steps.begin("simulate " + op.name);
-        if (op.kind == OperationKind::Rough) {
-          simulate_rough(job, op, tool, checker.part(), program, execution, s, staging, sheet);
+        Material& material = material_for(job, op, checker.part(), materials, execution);
+        if (op.kind != OperationKind::Finish) {
+          simulate_to_target(op, tool, checker.part(), program, material, execution, s, staging, sheet);
         } else {
-          simulate(op, tool, checker.part(), program, execution, s, staging, sheet);
+          simulate(op, tool, checker.part(), program, material, execution, s, staging, sheet);
         }
       }
     } catch (const core::LimitExceeded&) {
@@ -573,8 +663,18 @@ RunResult run_job(const Job& job, const fs::path& out_dir, const RunOptions& opt
   SheetBuilder sheet(job);
   RunResult result;
   json ops = json::array();
-  for (const Operation& op : job.operations) {
-    result.operations.push_back(run_operation(job, op, checkers, staging, options, shown, sheet, steps));
+  // Each part's material model lives from its first simulated operation to its last; an operation that is not
+  // simulated (verify = false under run, or a failed check) ends it, and the next simulated one begins it again.
+  Materials materials;
+  std::map<surface::PartKind, std::size_t> last_simulated;
+  for (std::size_t i = 0; i < job.operations.size(); ++i) {
+    if (simulated(job.operations[i], options)) last_simulated[job.operations[i].part] = i;
+  }
+  for (std::size_t i = 0; i < job.operations.size(); ++i) {
+    const Operation& op = job.operations[i];
+    result.operations.push_back(run_operation(job, op, checkers, materials, staging, options, shown, sheet, steps));
+    const auto last = last_simulated.find(op.part);
+    if (!result.operations.back().verified || (last != last_simulated.end() && last->second == i)) materials.erase(op.part);
     ops.push_back(summary_json(result.operations.back(), staging.dir()));
     ops.back()["settings"] = operation_settings_json(op);
   }

@@ -110,7 +110,7 @@ json operation_settings_json(const Operation& op) {
           // A roughing has no scallop target (null: shown "-"); its chord tolerance is its rings'.
           {"scallop_mm", op.kind == OperationKind::Rough ? json() : json(op.plan.scallop_mm)},
           {"chord_tolerance_mm", op.kind == OperationKind::Rough ? op.rough.chord_tolerance_mm : op.plan.chord_tolerance_mm},
-          {"stock_to_leave_mm", op.kind == OperationKind::Rough ? op.rough.stock_to_leave_mm : 0.0},
+          {"stock_to_leave_mm", op.check.stock_to_leave_mm},
           {"gouge_tolerance_mm", op.check.gouge_tolerance_mm},
           {"post_tolerance_mm", op.post_tolerance_mm},
           {"axis", kAxes[static_cast<int>(op.axis)]},

@@ -39,51 +39,56 @@ std::vector<ToolPosition> positions_along(const toolpath::Toolpath& path, double
   return out;
 }
 
-std::vector<ToolPosition> positions_along(const post::MachineProgram& program, const post::Machine& machine,
-                                          double R, double step_mm, double tool_length_mm,
-                                          const core::Execution& execution, double rise_mm) {
+ProgramMotion positions_along(const post::MachineProgram& program, const post::Machine& machine, double R,
+                              double step_mm, double tool_length_mm, const core::Execution& execution, double rise_mm) {
   std::vector<const post::MotionBlock*> blocks;
   for (const post::ProgramItem& item : program.items) {
     if (const auto* block = std::get_if<post::MotionBlock>(&item)) blocks.push_back(block);
   }
-  // Positions per block, then every block's positions into its own slots of one vector sized once (the positions
-  // of a long program are hundreds of MB: no reallocation, and the blocks side by side on the threads).
-  std::vector<std::size_t> count(blocks.size() + 1, 0);
+  // Positions per block, then every feed block's positions into its own slots of one vector sized once (the
+  // positions of a long program are hundreds of MB: no reallocation, and the blocks side by side on the threads).
+  std::vector<std::size_t> count(blocks.size(), 0);
   core::parallel_for(blocks.size(), execution, [&](std::size_t i) {
-    const post::MotionBlock& block = *blocks[i];
-    if (block.rapid) return;
     if (i == 0) {
-      count[i + 1] = 1;
+      count[i] = 1;
       return;
     }
     constexpr int kProbe = 8;
     double length = 0.0, rise = 0.0;
-    Eigen::Vector3d last = post::interpolate(machine, *blocks[i - 1], block, 0.0, tool_length_mm).tip_mm;
+    Eigen::Vector3d last = post::interpolate(machine, *blocks[i - 1], *blocks[i], 0.0, tool_length_mm).tip_mm;
     for (int k = 1; k <= kProbe; ++k) {
-      const Eigen::Vector3d p = post::interpolate(machine, *blocks[i - 1], block, double(k) / kProbe, tool_length_mm).tip_mm;
+      const Eigen::Vector3d p =
+          post::interpolate(machine, *blocks[i - 1], *blocks[i], double(k) / kProbe, tool_length_mm).tip_mm;
       length += (p - last).norm();
       rise += std::abs(p.z() - last.z());
       last = p;
     }
     const double n = std::max({1.0, std::ceil(length / step_mm), std::ceil(rise / rise_mm)});
-    count[i + 1] = static_cast<std::size_t>(std::min(n, 1e9));
+    count[i] = static_cast<std::size_t>(std::min(n, 1e9));
   });
-  for (std::size_t i = 1; i < count.size(); ++i) count[i] += count[i - 1];  // count[i]: first slot of block i
-  std::vector<ToolPosition> out(count.back());
+  ProgramMotion motion;
+  std::vector<std::size_t> first(blocks.size(), 0);  // feed block: its first slot; rapid block: its index in rapids
+  std::size_t feeds = 0;
+  for (std::size_t i = 0; i < blocks.size(); ++i) {
+    if (blocks[i]->rapid) {
+      first[i] = motion.rapids.size();
+      motion.rapids.push_back({feeds, i, std::vector<ToolPosition>(count[i])});
+    } else {
+      first[i] = feeds;
+      feeds += count[i];
+    }
+  }
+  motion.positions.resize(feeds);
   const auto centre = [R](const post::ToolPose& p) { return ToolPosition{p.tip_mm + R * p.axis, p.axis}; };
   core::parallel_for(blocks.size(), execution, [&](std::size_t i) {
-    const std::size_t n = count[i + 1] - count[i];
-    if (n == 0) return;
-    if (i == 0) {
-      out[count[i]] = centre(post::interpolate(machine, *blocks[i], *blocks[i], 1.0, tool_length_mm));
-      return;
-    }
+    ToolPosition* out = blocks[i]->rapid ? motion.rapids[first[i]].positions.data() : motion.positions.data() + first[i];
+    const std::size_t n = count[i];
     for (std::size_t k = 1; k <= n; ++k) {
-      out[count[i] + k - 1] = centre(post::interpolate(machine, *blocks[i - 1], *blocks[i],
-                                                       static_cast<double>(k) / static_cast<double>(n), tool_length_mm));
+      out[k - 1] = centre(post::interpolate(machine, *blocks[i == 0 ? 0 : i - 1], *blocks[i],
+                                            static_cast<double>(k) / static_cast<double>(n), tool_length_mm));
     }
   });
-  return out;
+  return motion;
 }
 
 }  // namespace helicam::verify

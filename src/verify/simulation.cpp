@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <span>
+#include <tuple>
 
 #include <Eigen/Geometry>
 #include <fmt/format.h>
@@ -222,22 +223,71 @@ HeightField make_blank(const surface::PartFaces& part, const surface::Stock& sto
   return f;
 }
 
+HeightField resample(const HeightField& model, const surface::PartFaces& part, const SimulationOptions& o,
+                     const core::Execution& execution) {
+  HeightField f = face_grid(part, o);
+  if (model.nx <= 0 || model.ny <= 0 || !(model.cell_mm > 0.0)) {
+    throw core::InvalidInput({core::problem("model", 0.0, "the material model to resample holds no cells")});
+  }
+  const auto height = [&](int ix, int iy) {
+    if (ix < 0 || iy < 0 || ix >= model.nx || iy >= model.ny) return kNaN;
+    return model.z_mm[static_cast<std::size_t>(iy) * model.nx + ix];
+  };
+  const double x0 = model.x_of(0), y0 = model.y_of(0);
+  fill_face(f, part, execution, [&](const Eigen::Vector2d& c, const CellDesign&) {
+    const double u = (c.x() - x0) / model.cell_mm, v = (c.y() - y0) / model.cell_mm;
+    const int i = static_cast<int>(std::floor(u)), j = static_cast<int>(std::floor(v));
+    const double s = u - i, t = v - j;
+    // The bilinear weights of the four cells around, over those of the face (all four but at the face's rim).
+    double sum = 0.0, weight = 0.0;
+    for (const auto& [a, b, w] : {std::tuple{i, j, (1 - s) * (1 - t)}, std::tuple{i + 1, j, s * (1 - t)},
+                                  std::tuple{i, j + 1, (1 - s) * t}, std::tuple{i + 1, j + 1, s * t}}) {
+      const double z = height(a, b);
+      if (!std::isnan(z) && w > 0.0) {
+        sum += w * z;
+        weight += w;
+      }
+    }
+    if (weight > 0.0) return sum / weight;
+    // None: the highest of the model's face cells around (4 x 4 cells).
+    double top = -std::numeric_limits<double>::infinity();
+    for (int b = j - 1; b <= j + 2; ++b) {
+      for (int a = i - 1; a <= i + 2; ++a) {
+        const double z = height(a, b);
+        if (!std::isnan(z)) top = std::max(top, z);
+      }
+    }
+    return top;
+  });
+  for (const double z : f.z_mm) {
+    if (z == -std::numeric_limits<double>::infinity()) {
+      throw core::InvalidInput({core::problem("cell_mm", model.cell_mm, fmt::format(
+          "the material model of {} mm cells does not cover the face on the grid of {} mm cells", model.cell_mm, o.cell_mm))});
+    }
+  }
+  return f;
+}
+
 /// Tool positions one band cuts between two polls of the stop flag and two updates of the work counter: well under
 /// a millisecond of work.
 constexpr std::size_t kPositionsPerPoll = 256;
 
 namespace {
 
-/// What one band of cut_cells saw of each position: whether it removed material there, and how deep at most.
-struct Engagement {
-  std::vector<unsigned char> cut;  ///< per position: 1 when it removed material from a cell of the band
-  double deepest_mm = 0.0;         ///< the deepest removal at one cell by one position [mm]
-};
+/// What cut_cells saw of each position: the deepest material it removed (or, probing, would remove) at one cell [mm];
+/// 0 in the air.
+using Engagement = std::vector<float>;
+
+/// Whether cut_cells cuts the stock or only measures how deep each position would cut into it as it stands.
+enum class CutMode { Cut, Probe };
 
 /// Cuts the cells of `cells` with the tool at every position, on threads that own bands of tile rows; counts the
-/// positions in execution.work. With `engagement`, also what each position removed (merged over the bands).
+/// positions in execution.work. With `engagement`, also what each position removed (merged over the bands). With
+/// CutMode::Probe the stock is left as it is (the engagement is then what each position would remove from it).
 void cut_cells(HeightField& f, const toolpath::Tool& tool, std::span<const ToolPosition> positions,
-               const detail::CellRect& cells, const core::Execution& execution, Engagement* engagement = nullptr) {
+               const detail::CellRect& cells, const core::Execution& execution, Engagement* engagement = nullptr,
+               CutMode mode = CutMode::Cut) {
+  const bool probe = mode == CutMode::Probe;
   const double R = tool.radius_mm;
   const double corner = toolpath::corner_radius_of(tool);
   // The end's lowest point at squared horizontal distance e2 < R^2 from the axis, below the CL point: the sphere's
@@ -277,7 +327,7 @@ void cut_cells(HeightField& f, const toolpath::Tool& tool, std::span<const ToolP
   const int bands = std::max(1, std::min(core::resolve_threads(execution.threads), rows));
   execution.add_total(static_cast<std::uint64_t>(bands) * positions.size());
   std::vector<Engagement> per_band(engagement ? static_cast<std::size_t>(bands) : 0);
-  for (Engagement& e : per_band) e.cut.assign(positions.size(), 0);
+  for (Engagement& e : per_band) e.assign(positions.size(), 0.0f);
   core::parallel_for(static_cast<std::size_t>(bands), bands, [&](std::size_t band) {
     Engagement* seen = engagement ? &per_band[band] : nullptr;
     const int ty0 = cell_ty0 + static_cast<int>(band) * rows / bands;
@@ -355,11 +405,12 @@ void cut_cells(HeightField& f, const toolpath::Tool& tool, std::span<const ToolP
                   const double bottom = pos.center_mm.z() - end_below(e2);
                   if (bottom < row[ix]) {  // false for NaN: cells outside the face
                     removed = std::max(removed, row[ix] - bottom);
-                    row[ix] = bottom;
+                    if (!probe) row[ix] = bottom;
                   }
                 }
               }
             }
+            if (probe) continue;
             for (int iy = iy0; iy < iy1; ++iy) {
               const double* row = f.z_mm.data() + cell_index(0, iy);
               for (int ix = ix0; ix < ix1; ++ix) {
@@ -371,9 +422,10 @@ void cut_cells(HeightField& f, const toolpath::Tool& tool, std::span<const ToolP
           }
           for (int iy = iy0; iy < iy1; ++iy) {
             for (int ix = ix0; ix < ix1; ++ix) {
-              double& z = f.z_mm[cell_index(ix, iy)];
-              if (std::isnan(z)) continue;
-              const double before = z;
+              double& cell = f.z_mm[cell_index(ix, iy)];
+              if (std::isnan(cell)) continue;
+              const double before = cell;
+              double z = cell;
               const double x = f.x_of(ix);
               const double y = f.y_of(iy);
               const double e2 = (x - cx) * (x - cx) + (y - cy) * (y - cy);
@@ -382,32 +434,30 @@ void cut_cells(HeightField& f, const toolpath::Tool& tool, std::span<const ToolP
                 if (p->z_low < z && !misses(*p, x, y)) z = std::min(z, lowest_on_piece(*p, x, y));
               }
               removed = std::max(removed, before - z);
+              if (!probe) cell = z;
               new_max = std::max(new_max, z);
             }
           }
-          tmax = new_max;
+          if (!probe) tmax = new_max;
         }
       }
-      if (seen && removed > 0.0) {
-        seen->cut[index] = 1;
-        seen->deepest_mm = std::max(seen->deepest_mm, removed);
-      }
+      if (seen) (*seen)[index] = static_cast<float>(removed);
     }
   }, 1);  // one band per chunk: with the default chunk every band would run on one thread
   if (engagement) {
-    engagement->cut.assign(positions.size(), 0);
+    engagement->assign(positions.size(), 0.0f);
     for (const Engagement& e : per_band) {
-      for (std::size_t i = 0; i < positions.size(); ++i) engagement->cut[i] |= e.cut[i];
-      engagement->deepest_mm = std::max(engagement->deepest_mm, e.deepest_mm);
+      for (std::size_t i = 0; i < positions.size(); ++i) (*engagement)[i] = std::max((*engagement)[i], e[i]);
     }
   }
 }
 
 }  // namespace
 
-CutStats cut(HeightField& f, const toolpath::Tool& tool, std::vector<ToolPosition> positions,
-             const SimulationOptions& o, const core::Execution& execution) {
-  check(o);
+namespace {
+
+/// Refuses a tool that is not valid, and a flat or bull end at a position whose axis is not the part axis.
+void check_cutter(const toolpath::Tool& tool, std::span<const ToolPosition> positions) {
   if (std::vector<core::Diagnostic> problems = toolpath::validate(tool); !problems.empty()) {
     for (core::Diagnostic& d : problems) d.key = "tool." + d.key;
     throw core::InvalidInput(std::move(problems));
@@ -424,6 +474,25 @@ CutStats cut(HeightField& f, const toolpath::Tool& tool, std::vector<ToolPositio
       }
     }
   }
+}
+
+}  // namespace
+
+std::vector<float> penetration(const HeightField& stock, const toolpath::Tool& tool,
+                               std::span<const ToolPosition> positions, const core::Execution& execution) {
+  check_cutter(tool, positions);
+  Engagement depth(positions.size(), 0.0f);
+  if (stock.nx <= 0 || stock.ny <= 0 || positions.empty()) return depth;
+  // Probing writes nothing: the stock is read only.
+  cut_cells(const_cast<HeightField&>(stock), tool, positions, {0, stock.nx, 0, stock.ny}, execution, &depth,
+            CutMode::Probe);
+  return depth;
+}
+
+CutStats cut(HeightField& f, const toolpath::Tool& tool, std::vector<ToolPosition> positions,
+             const SimulationOptions& o, const core::Execution& execution) {
+  check(o);
+  check_cutter(tool, positions);
   CutStats stats;
   stats.other_positions = positions.size();
   if (f.nx <= 0 || f.ny <= 0) return stats;
@@ -431,8 +500,8 @@ CutStats cut(HeightField& f, const toolpath::Tool& tool, std::vector<ToolPositio
   if (o.measure_engagement) {
     Engagement seen;
     cut_cells(f, tool, positions, all, execution, &seen);
-    stats.cutting_positions = static_cast<std::size_t>(std::count(seen.cut.begin(), seen.cut.end(), 1));
-    stats.max_axial_engagement_mm = seen.deepest_mm;
+    stats.cutting_positions = static_cast<std::size_t>(std::count_if(seen.begin(), seen.end(), [](float d) { return d > 0.0f; }));
+    for (const float d : seen) stats.max_axial_engagement_mm = std::max(stats.max_axial_engagement_mm, static_cast<double>(d));
     return stats;
   }
   const int g = o.use_symmetry ? detail::rotation_order(f, kSymmetryTolerance_mm) : 1;
@@ -544,6 +613,10 @@ DeviationReport deviation(const HeightField& f, const surface::PartFaces& part, 
 namespace {
 
 /// What deviation_from_target measures on one row.
+/// A cell lower than its height before an operation by more than this was cut by it [mm]: far above the rounding of
+/// a height to float (0.5 um at 10 m), far below any gouge tolerance.
+constexpr double kLoweredBy_mm = 1e-6;
+
 struct RowTarget {
   double min = std::numeric_limits<double>::infinity(), max = -std::numeric_limits<double>::infinity();
   std::size_t min_cell = 0, max_cell = 0, cells = 0;
@@ -553,8 +626,12 @@ struct RowTarget {
 }  // namespace
 
 TargetDeviation deviation_from_target(const HeightField& f, const surface::PartFaces& part, double offset_mm,
-                                      const core::Execution& execution) {
+                                      const std::vector<float>* cut_from, const core::Execution& execution) {
   check_face(part);
+  if (cut_from && cut_from->size() != f.z_mm.size()) {
+    throw core::InvalidInput({core::problem("cut_from", static_cast<double>(cut_from->size()),
+                                            fmt::format("must hold one height per cell ({})", f.z_mm.size()))});
+  }
   TargetDeviation r;
   r.deviation_mm.assign(f.z_mm.size(), std::numeric_limits<float>::quiet_NaN());
   std::vector<RowTarget> rows(static_cast<std::size_t>(std::max(f.ny, 0)));
@@ -578,7 +655,8 @@ TargetDeviation deviation_from_target(const HeightField& f, const surface::PartF
       r.deviation_mm[i] = static_cast<float>(d);
       ++row.cells;
       row.sum += d;
-      if (d < row.min) {
+      const bool lowered = !cut_from || f.z_mm[i] < static_cast<double>((*cut_from)[i]) - kLoweredBy_mm;
+      if (lowered && d < row.min) {
         row.min = d;
         row.min_cell = i;
       }
@@ -607,7 +685,7 @@ TargetDeviation deviation_from_target(const HeightField& f, const surface::PartF
     r.cells += row.cells;
   }
   if (r.cells > 0) {
-    r.min_mm = low;
+    r.min_mm = std::isfinite(low) ? low : 0.0;  // no cell lowered: nothing cut below the target
     r.max_mm = high;
     r.mean_mm = sum / static_cast<double>(r.cells);
   }

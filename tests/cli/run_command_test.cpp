@@ -447,4 +447,63 @@ TEST(RunCommand, RoughingFromTheBlankWithFlatAndBullEndsPostsProgramsThatStayOnT
   fs::remove_all(verified);
 }
 
+TEST(RunCommand, AProcessFromTheBlankIsSimulatedOnOneMaterialModelAndARapidIntoItsMaterialFails) {
+  // Rough, semi-finish and finish of the D2 cam: each simulation cuts what the one before left.
+  const fs::path out = fresh_dir("run", "process");
+  const auto r = run_command(kExe + " verify tests/data/process-small.toml --out " + out.string(), kSource);
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const auto report = nlohmann::json::parse(slurp(out / "report.json"));
+  const auto& ops = report["operations"];
+  ASSERT_EQ(ops.size(), 3u);
+  const std::vector<std::string> from = {"blank", "cam_rough", "cam_semi"};
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_TRUE(ops[i]["ok"].get<bool>()) << ops[i].dump();
+    EXPECT_EQ(ops[i]["simulated_material_from"], from[i]);
+    EXPECT_EQ(ops[i]["simulated_rapid_hits"], 0);
+  }
+  const auto& semi = ops[1];
+  EXPECT_EQ(semi["kind"], "semi_finish");
+  EXPECT_EQ(semi["stock_to_leave_mm"], 0.05);
+  EXPECT_LE(semi["simulated_max_gouge_mm"].get<double>(), 0.005);  // below its target, where it cut
+  EXPECT_GT(semi["simulated_removed_mm3"].get<double>(), 50.0);    // the roughing's 0.3 mm down to 0.05 over the band
+  EXPECT_LE(semi["simulated_max_axial_engagement_mm"].get<double>(), 0.3 + 0.25);  // its stock and the rough's cusps
+  EXPECT_GT(semi["min_band_fraction"].get<double>(), 0.9);  // planned like a finishing
+  EXPECT_NE(slurp(out / "cam_semi.ngc").find("(tolerances: stock to leave 0.05 mm, scallop 0.02 mm"), std::string::npos);
+  const auto& finish = ops[2];
+  EXPECT_LE(finish["simulated_max_gouge_mm"].get<double>(), 0.0005);
+  EXPECT_LE(finish["simulated_max_scallop_mm"].get<double>(), 0.005 + 0.0002);
+  EXPECT_EQ(finish["simulated_uncut_band_area_mm2"], 0.0);
+  // The roots outside the band hold what the semi-finishing left there, measured, not the assumed allowance.
+  EXPECT_FALSE(finish["simulated_root_residual_capped"].get<bool>());
+  EXPECT_GT(finish["simulated_root_residual_mm"].get<double>(), 0.005);
+  const auto dev = nlohmann::json::parse(slurp(out / "cam_finish.deviation.json"));
+  EXPECT_EQ(dev["material_from"], "cam_semi");
+  EXPECT_EQ(dev["material_resolution_mm"], 0.1);  // the model was cut on 0.1 mm cells before this one's 0.05
+  EXPECT_EQ(dev["cell_mm"], 0.05);
+
+  // The semi-finishing leaves 0.8 mm (more than the roughing left: it cuts nothing) and the finishing's approach
+  // rapid ends 0.01 mm above its retract height: into that material. The simulation finds it; the program goes.
+  const fs::path bad = fresh_dir("run", "process-rapid");
+  const auto v = run_command(kExe + " verify tests/data/process-small.toml --set operation.cam_semi.stock_to_leave_mm=0.8 "
+                                    "--set operation.cam_finish.retract_mm=0.01 --set operation.cam_finish.clearance_mm=0.01 "
+                                    "--out " + bad.string(), kSource);
+  EXPECT_EQ(v.exit_code, 4) << v.out << v.err;
+  const auto failed = nlohmann::json::parse(slurp(bad / "report.json"));
+  EXPECT_TRUE(failed["operations"][1]["ok"].get<bool>()) << failed["operations"][1].dump();
+  EXPECT_EQ(failed["operations"][1]["simulated_removed_mm3"], 0.0);
+  EXPECT_EQ(failed["operations"][1]["simulated_max_gouge_mm"], 0.0);  // below its target everywhere, but not by its cut
+  const auto& rapid = failed["operations"][2];
+  EXPECT_FALSE(rapid["ok"].get<bool>());
+  EXPECT_GE(rapid["simulated_rapid_hits"].get<int>(), 1);
+  EXPECT_NE(rapid["error"].get<std::string>().find("a rapid (G0: the program's motion block"), std::string::npos)
+      << rapid["error"];
+  EXPECT_NE(rapid["error"].get<std::string>().find("left by cam_semi"), std::string::npos) << rapid["error"];
+  EXPECT_FALSE(fs::exists(bad / "cam_finish.ngc"));
+  const auto hits = nlohmann::json::parse(slurp(bad / "cam_finish.deviation.json"))["rapid_hits"];
+  ASSERT_FALSE(hits.empty());
+  EXPECT_GT(hits[0]["depth_mm"].get<double>(), 0.0005);
+  fs::remove_all(out);
+  fs::remove_all(bad);
+}
+
 }  // namespace

@@ -363,6 +363,32 @@ TEST(JobFile, RoughingOperationsTakeAnyEndAndTheirOwnKeys) {
   EXPECT_EQ(parse_job(kD2 + kTools, "j.toml").operations[0].kind, OperationKind::Finish);  // the default kind
 }
 
+std::string semi_job(const std::string& tool_keys, const std::string& keys) {
+  return tool_job(tool_keys) + "[[operation]]\nname = \"s\"\nkind = \"semi_finish\"\npart = \"wave_generator\"\n"
+                               "tool = \"t\"\n" + keys;
+}
+
+TEST(JobFile, SemiFinishingTakesTheFinishingKeysAndItsStockToLeave) {
+  const Job job = parse_job(semi_job("", "stock_to_leave_mm = 0.08\nscallop_mm = 0.015\nr_min_mm = 35\n"), "j.toml");
+  ASSERT_EQ(job.operations.size(), 1u);
+  const Operation& op = job.operations[0];
+  EXPECT_EQ(op.kind, OperationKind::SemiFinish);
+  EXPECT_EQ(operation_kind_name(op.kind), "semi_finish");
+  EXPECT_EQ(op.check.stock_to_leave_mm, 0.08);  // planned and checked against the design offset by it
+  EXPECT_EQ(op.plan.scallop_mm, 0.015);
+  EXPECT_EQ(op.plan.r_min_mm, 35.0);
+  const Job defaults = parse_job(semi_job("", ""), "j.toml");
+  const Operation& d = defaults.operations[0];
+  EXPECT_EQ(d.check.stock_to_leave_mm, kDefaultSemiStock_mm);
+  EXPECT_EQ(d.plan.scallop_mm, kDefaultSemiScallop_mm);
+  EXPECT_EQ(d.plan.chord_tolerance_mm, kDefaultSemiChordTolerance_mm);
+  EXPECT_EQ(d.check.gouge_tolerance_mm, kDefaultSemiGougeTolerance_mm);
+  EXPECT_EQ(d.post_tolerance_mm, 0.5 * kDefaultSemiGougeTolerance_mm);
+  EXPECT_EQ(d.simulation.cell_mm, verify::SimulationOptions{}.cell_mm);
+  // A finishing leaves no stock.
+  EXPECT_EQ(parse_job(kD2 + kTools, "j.toml").operations[0].check.stock_to_leave_mm, 0.0);
+}
+
 TEST(JobFile, RoughingAndFinishingKeysAreRefusedOnTheOtherKindAndARoughingNeedsItsBlank) {
   struct Case {
     std::string text;
@@ -380,6 +406,11 @@ TEST(JobFile, RoughingAndFinishingKeysAreRefusedOnTheOtherKindAndARoughingNeedsI
       {tool_job("") + "[[operation]]\nname = \"r\"\nkind = \"semi\"\npart = \"wave_generator\"\ntool = \"t\"\n",
        "operation[0].kind", "\"finish\", \"rough\""},
       {rough_job("", "", false), "operation[0].part", "add a [[stock]] with part = \"wave_generator\""},
+      {semi_job("", "stepdown_mm = 1\n"), "operation[0].stepdown_mm", "applies only with kind = \"rough\""},
+      {semi_job("", "stock_to_leave_mm = 0\n"), "operation[0].stock_to_leave_mm", "from 1e-06 to 100 mm"},
+      {semi_job("shape = \"flat\"\n", ""), "operation[0].tool", "a semi-finishing operation"},
+      {tool_job("") + "[[operation]]\nname = \"f\"\npart = \"wave_generator\"\ntool = \"t\"\nstock_to_leave_mm = 0.1\n",
+       "operation[0].stock_to_leave_mm", "a finishing leaves none; allowed with kind = \"rough\" or \"semi_finish\""},
       {tool_job("") + "[[operation]]\nname = \"f\"\npart = \"wave_generator\"\ntool = \"t\"\nstepdown_mm = 1\n",
        "operation[0].stepdown_mm", "applies only with kind = \"rough\""},
   };

@@ -42,11 +42,12 @@ inline constexpr double kDefaultTrajectoryShare = 0.5;
 
 /// What an operation does (key kind).
 enum class OperationKind {
-  Finish,  ///< "finish": ball passes on the exact flanks (the strategies of toolpath/plan.hpp)
-  Rough,   ///< "rough": layers and rings from the part's blank down to the design offset by stock_to_leave_mm
+  Finish,      ///< "finish": ball passes on the exact flanks (the strategies of toolpath/plan.hpp)
+  Rough,       ///< "rough": layers and rings from the part's blank down to the design offset by stock_to_leave_mm
+  SemiFinish,  ///< "semi_finish": a finishing's ball passes on the design offset by stock_to_leave_mm
 };
 
-/// Name of a kind in job files and reports: "finish", "rough".
+/// Name of a kind in job files and reports: "finish", "rough", "semi_finish".
 std::string operation_kind_name(OperationKind kind);
 
 /// A roughing's defaults where the job file gives none: the rings' height error, and the check's gouge tolerance
@@ -55,11 +56,16 @@ inline constexpr double kDefaultRoughChordTolerance_mm = 0.005;
 inline constexpr double kDefaultRoughGougeTolerance_mm = 0.01;
 /// A roughing's simulation grid where the job file gives none (verify_cell_mm) [mm].
 inline constexpr double kDefaultRoughCell_mm = 0.05;
+/// A semi-finishing's defaults: the stock it leaves for the finish, its scallop, chord and gouge tolerances [mm].
+inline constexpr double kDefaultSemiStock_mm = 0.05;
+inline constexpr double kDefaultSemiScallop_mm = 0.01;
+inline constexpr double kDefaultSemiChordTolerance_mm = 0.002;
+inline constexpr double kDefaultSemiGougeTolerance_mm = 0.005;
 
 /// An operation of table [[operation]].
 struct Operation {
   std::string name;                       ///< unique among the job's operations; names its output files
-  OperationKind kind = OperationKind::Finish;  ///< finishing (default) or roughing
+  OperationKind kind = OperationKind::Finish;  ///< finishing (default), roughing or semi-finishing
   surface::PartKind part = surface::PartKind::WaveGenerator;  ///< the part (or tooth end setup) it cuts
   std::string tool;                       ///< name of a [[tool]]
   toolpath::PlanOptions plan;             ///< finishing: strategy, tolerances, flanks, linking; the axis policy set from `axis`

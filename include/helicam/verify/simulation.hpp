@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include <Eigen/Core>
@@ -88,6 +89,14 @@ HeightField make_stock(const surface::PartFaces& part, const SimulationOptions& 
 HeightField make_blank(const surface::PartFaces& part, const surface::Stock& stock, const SimulationOptions& options = {},
                        const core::Execution& execution = {});
 
+/// A material model of the part's face carried to the grid `options` gives (make_stock's): each cell of the face gets
+/// the bilinear interpolation of the model's four cells around it (at the face's rim, over those inside the face; where
+/// none is, the highest of the model's face cells within two cells). A cell centre the model shares keeps its height. Exact where the model is planar between its cell
+/// centres; elsewhere within the model's own resolution. Throws core::InvalidInput as make_stock, and for a model
+/// that does not cover the face.
+HeightField resample(const HeightField& model, const surface::PartFaces& part, const SimulationOptions& options = {},
+                     const core::Execution& execution = {});
+
 /// What cut did: the symmetry it used (the proof's assumption, checked on the stock and the positions).
 struct CutStats {
   int symmetry_order = 1;              ///< 1: every cell from every position; 2 or 4: a half or a quarter, copied round
@@ -112,6 +121,12 @@ struct CutStats {
 CutStats cut(HeightField& stock, const toolpath::Tool& tool, std::vector<ToolPosition> positions,
              const SimulationOptions& options = {}, const core::Execution& execution = {});
 
+/// How deep the tool at each position would cut into the stock as it stands, without cutting it: per position the
+/// deepest material above the tool at one cell (0: clear of the stock) [mm]. For the moves that must not cut (rapids).
+/// Refuses the tool and positions as cut; runs on execution.threads, the same figures whatever their count.
+std::vector<float> penetration(const HeightField& stock, const toolpath::Tool& tool,
+                               std::span<const ToolPosition> positions, const core::Execution& execution = {});
+
 /// Largest spacing of positions along a move for which the sweep between them leaves at most max_error_mm
 /// of false material under a ball of radius R: sqrt(8 R e) [mm].
 double motion_step_mm(double ball_radius_mm, double max_error_mm);
@@ -119,7 +134,7 @@ double motion_step_mm(double ball_radius_mm, double max_error_mm);
 /// How a simulated surface stands on the design offset by `offset_mm` (a roughing's target): every cell's exact
 /// distance to the design (negative below it) minus the offset. Rows on the threads, merged in row order.
 struct TargetDeviation {
-  double min_mm = 0.0;                                   ///< the lowest cell: < 0 cut into the target [mm]
+  double min_mm = 0.0;                                   ///< the lowest cell (of those cut): < 0 below the target [mm]
   Eigen::Vector2d min_xy = Eigen::Vector2d::Zero();      ///< where [mm]
   double max_mm = 0.0;                                   ///< the most material left above the target [mm]
   Eigen::Vector2d max_xy = Eigen::Vector2d::Zero();      ///< where [mm]
@@ -129,8 +144,12 @@ struct TargetDeviation {
 };
 
 /// The deviation of a simulated face from its target. The distance is exact: closest points on the cell's design
-/// flank and its two neighbours either side. Throws core::InvalidInput as design_at.
+/// flank and its two neighbours either side. With `cut_from` (the field's heights before an operation, per cell), the
+/// lowest cell is sought among the cells the operation lowered (by more than 1 um): what it cut below the target, not what
+/// an earlier operation left there; 0 when it lowered none. Throws core::InvalidInput as design_at, and for a
+/// `cut_from` of another size.
 TargetDeviation deviation_from_target(const HeightField& field, const surface::PartFaces& part, double offset_mm,
+                                      const std::vector<float>* cut_from = nullptr,
                                       const core::Execution& execution = {});
 
 /// Deviation of the simulated surface from the design, measured along the design normal at each cell:

@@ -24,12 +24,14 @@ bool same_height(double a, double b, double tolerance_mm) {
   return std::abs(a - b) <= tolerance_mm;
 }
 
-bool invariant(const HeightField& f, int quarter_turns_per_step, double tolerance_mm) {
+/// Whether the field (its NaN mask, and with `heights` every height to tolerance) is the same after the rotation.
+bool invariant(const HeightField& f, int quarter_turns_per_step, double tolerance_mm, bool heights = true) {
   const int n = f.nx;
   for (int iy = 0; iy < n; ++iy) {
     for (int ix = 0; ix < n; ++ix) {
       const std::size_t i = static_cast<std::size_t>(iy) * static_cast<std::size_t>(n) + static_cast<std::size_t>(ix);
-      if (!same_height(f.z_mm[i], f.z_mm[rotated_cell(ix, iy, quarter_turns_per_step, n)], tolerance_mm)) return false;
+      const double other = f.z_mm[rotated_cell(ix, iy, quarter_turns_per_step, n)];
+      if (heights ? !same_height(f.z_mm[i], other, tolerance_mm) : std::isnan(f.z_mm[i]) != std::isnan(other)) return false;
     }
   }
   return true;
@@ -125,6 +127,28 @@ int rotation_order(const HeightField& f, double tolerance_mm) {
   if (invariant(f, 1, tolerance_mm)) return 4;
   if (invariant(f, 2, tolerance_mm)) return 2;
   return 1;
+}
+
+int face_rotation_order(const HeightField& f) {
+  if (f.axis_cell < 1 || f.nx != 2 * f.axis_cell + 1 || f.ny != f.nx) return 1;
+  if (invariant(f, 1, 0.0, false)) return 4;
+  if (invariant(f, 2, 0.0, false)) return 2;
+  return 1;
+}
+
+void raise_to_symmetric(HeightField& f, int g) {
+  const int n = f.nx;
+  const int step = 4 / g;
+  for (const CellRect& r : fundamental_cells(g, n)) {
+    for (int iy = r.iy0; iy < r.iy1; ++iy) {
+      for (int ix = r.ix0; ix < r.ix1; ++ix) {
+        double top = f.z_mm[rotated_cell(ix, iy, 0, n)];
+        if (std::isnan(top)) continue;
+        for (int k = 1; k < g; ++k) top = std::max(top, f.z_mm[rotated_cell(ix, iy, k * step, n)]);
+        for (int k = 0; k < g; ++k) f.z_mm[rotated_cell(ix, iy, k * step, n)] = top;
+      }
+    }
+  }
 }
 
 std::vector<CellRect> fundamental_cells(int g, int n) {

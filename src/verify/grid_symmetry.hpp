@@ -30,6 +30,14 @@ inline std::size_t rotated_cell(int ix, int iy, int k, int n) {
   return static_cast<std::size_t>(iy) * static_cast<std::size_t>(n) + static_cast<std::size_t>(ix);
 }
 
+/// Largest g in {4, 2} for which the field is centred and its face (the NaN mask) is the same after the rotation by
+/// 360°/g, whatever its heights; 1 when none.
+int face_rotation_order(const HeightField& f);
+
+/// Raises every cell to the highest of its rotations by multiples of 360°/g: the lowest field at or above f that the
+/// rotation maps onto itself. The field must be centred with a face of that order (face_rotation_order).
+void raise_to_symmetric(HeightField& f, int g);
+
 /// The cells of one g-th of the grid (with the centre cell), as rectangles: their rotations by 360°/g cover every
 /// cell of the n x n grid once.
 std::vector<CellRect> fundamental_cells(int g, int n);

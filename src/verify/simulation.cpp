@@ -504,7 +504,29 @@ CutStats cut(HeightField& f, const toolpath::Tool& tool, std::vector<ToolPositio
     for (const float d : seen) stats.max_axial_engagement_mm = std::max(stats.max_axial_engagement_mm, static_cast<double>(d));
     return stats;
   }
-  const int g = o.use_symmetry ? detail::rotation_order(f, kSymmetryTolerance_mm) : 1;
+  int g = o.use_symmetry ? detail::rotation_order(f, kSymmetryTolerance_mm) : 1;
+  // A stock that is not symmetric (a model earlier operations cut) on a face that is: the periodic positions cut the
+  // lowest symmetric field above it instead, and the stock is then the lower of the two at every cell. The result
+  // is the same: a cut takes the minimum of the stock and the tool's lowest point over each cell.
+  std::vector<double> unsymmetric;
+  std::size_t periodic = 0;
+  if (o.use_symmetry && g == 1) {
+    const int face = detail::face_rotation_order(f);
+    for (const int order : {4, 2}) {
+      if (order > face) continue;
+      periodic = detail::partition_periodic(positions, order, kSymmetryTolerance_mm);
+      if (2 * periodic > positions.size()) {  // worth it: most positions repeat
+        g = order;
+        break;
+      }
+    }
+    if (g > 1) {
+      unsymmetric = f.z_mm;
+      detail::raise_to_symmetric(f, g);
+    }
+  } else if (g > 1) {
+    periodic = detail::partition_periodic(positions, g, kSymmetryTolerance_mm);
+  }
   if (g == 1) {
     cut_cells(f, tool, positions, all, execution);
     return stats;
@@ -512,12 +534,12 @@ CutStats cut(HeightField& f, const toolpath::Tool& tool, std::vector<ToolPositio
   // The positions the rotation by 360/g maps onto positions of the set form an invariant set: its cut of a cell is
   // its cut of the cell's rotations (the stock is invariant too), so it is computed on one g-th of the cells and
   // copied round. The other positions (links, entries, anything not periodic) then cut every cell.
-  const std::size_t periodic = detail::partition_periodic(positions, g, kSymmetryTolerance_mm);
   const std::span<const ToolPosition> repeating(positions.data(), periodic);
   const std::span<const ToolPosition> rest(positions.data() + periodic, positions.size() - periodic);
   const std::vector<detail::CellRect> fundamental = detail::fundamental_cells(g, f.nx);
   for (const detail::CellRect& r : fundamental) cut_cells(f, tool, repeating, r, execution);
   detail::copy_round(f, g, fundamental, kSymmetryTolerance_mm);
+  for (std::size_t i = 0; i < unsymmetric.size(); ++i) f.z_mm[i] = std::min(f.z_mm[i], unsymmetric[i]);  // NaN stays
   if (!rest.empty()) cut_cells(f, tool, rest, all, execution);
   stats.symmetry_order = g;
   stats.periodic_positions = repeating.size();
@@ -613,6 +635,18 @@ DeviationReport deviation(const HeightField& f, const surface::PartFaces& part, 
 namespace {
 
 /// What deviation_from_target measures on one row.
+/// A lower bound of the distance from any point above or below xy to the flank: the distance, in the face plane, from
+/// xy to the angular sector the flank spans (rho sin of the angle between them, up to a right angle) [mm].
+double sideways_distance_mm(const surface::HelicoidFlank& flank, const Eigen::Vector2d& xy) {
+  const surface::FlankDomain& d = flank.domain;
+  const double half = 0.5 * (d.phi_max_rad - d.phi_min_rad);
+  if (!(half < core::pi)) return 0.0;  // a whole turn or more
+  const double off = std::remainder(std::atan2(xy.y(), xy.x()) - 0.5 * (d.phi_min_rad + d.phi_max_rad), core::two_pi);
+  const double gap = std::abs(off) - half;
+  if (gap <= 0.0) return 0.0;
+  return xy.norm() * std::sin(std::min(gap, 0.5 * core::pi));
+}
+
 /// A cell lower than its height before an operation by more than this was cut by it [mm]: far above the rounding of
 /// a height to float (0.5 um at 10 m), far below any gouge tolerance.
 constexpr double kLoweredBy_mm = 1e-6;
@@ -645,11 +679,15 @@ TargetDeviation deviation_from_target(const HeightField& f, const surface::PartF
       const std::optional<CellDesign> design = design_of_face(part, c);
       if (!design) continue;
       const Eigen::Vector3d p(c.x(), c.y(), f.z_mm[i]);
-      double nearest = std::numeric_limits<double>::infinity();
-      for (int k = design->flank - 2; k <= design->flank + 2; ++k) {
+      // The flank under the cell first, then its neighbours out to two either side, each unless it is farther than
+      // the nearest so far whatever its height (exact: a flank that cannot be nearer is not needed).
+      double nearest = part.flanks[static_cast<std::size_t>(design->flank)].surface.closest_point(p).distance_mm;
+      for (const int k : {design->flank - 1, design->flank + 1, design->flank - 2, design->flank + 2}) {
         const int kk = part.full_turn ? (k + n) % n : k;
-        if (kk < 0 || kk >= n) continue;
-        nearest = std::min(nearest, part.flanks[static_cast<std::size_t>(kk)].surface.closest_point(p).distance_mm);
+        if (kk < 0 || kk >= n || kk == design->flank) continue;
+        const surface::HelicoidFlank& flank = part.flanks[static_cast<std::size_t>(kk)].surface;
+        if (sideways_distance_mm(flank, c) >= nearest) continue;
+        nearest = std::min(nearest, flank.closest_point(p).distance_mm);
       }
       const double d = (f.z_mm[i] < design->z_mm ? -nearest : nearest) - offset_mm;
       r.deviation_mm[i] = static_cast<float>(d);

@@ -478,6 +478,26 @@ TEST_P(SymmetricCut, EqualsTheFullComputationAndStatesTheOrderItUsed) {
   EXPECT_NEAR(da.max_gouge_mm, db.max_gouge_mm, 1e-9);
   EXPECT_GT(db.max_gouge_mm, 0.01);
   EXPECT_EQ(da.worst_gouge_xy, db.worst_gouge_xy);
+
+  // A stock that does not repeat (a model earlier operations cut unevenly: every 97th cell 0.1 mm lower, every 89th
+  // 0.2 mm higher) is cut with the symmetry all the same, and the result is still the full computation's.
+  HeightField c = make_stock(part, o);
+  for (std::size_t i = 0; i < c.z_mm.size(); ++i) {
+    if (i % 97 == 0) c.z_mm[i] -= 0.1;
+    if (i % 89 == 0) c.z_mm[i] += 0.2;
+  }
+  HeightField d = c;
+  const CutStats uneven = cut(c, tool, p, o);
+  cut(d, tool, p, full);
+  EXPECT_EQ(uneven.symmetry_order, GetParam().order);
+  EXPECT_GT(uneven.periodic_positions, p.size() * 9 / 10);
+  for (std::size_t i = 0; i < c.z_mm.size(); ++i) {
+    if (std::isnan(d.z_mm[i])) {
+      ASSERT_TRUE(std::isnan(c.z_mm[i])) << i;
+      continue;
+    }
+    ASSERT_NEAR(c.z_mm[i], d.z_mm[i], 1e-9) << i;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Simulation, SymmetricCut,
@@ -485,7 +505,7 @@ INSTANTIATE_TEST_SUITE_P(Simulation, SymmetricCut,
                                            SymmetryCase{"gear", surface::PartKind::EndFaceGear, 4}),
                          [](const ::testing::TestParamInfo<SymmetryCase>& c) { return std::string(c.param.name); });
 
-TEST(Simulation, AGridOverARegionOrANonRepeatingStockIsCutInFull) {
+TEST(Simulation, AGridOverARegionOrPositionsThatDoNotRepeatAreCutInFull) {
   const surface::PartFaces cam = surface::wave_generator_faces(test::d2());
   const auto p = helix(cam.flanks[0].surface, 35.0, 1.0, 0.0, 0.5, 0.7, 0.01);
   HeightField region = make_stock(cam, coarse());
@@ -493,7 +513,8 @@ TEST(Simulation, AGridOverARegionOrANonRepeatingStockIsCutInFull) {
   SimulationOptions o;
   o.cell_mm = 0.1;
   HeightField whole = make_stock(cam, o);
-  // One cell lower than its rotations: the stock no longer repeats, so no rotation may stand for it.
+  // A helix over a part of one flank, which no rotation maps onto itself, on a stock that does not repeat (one cell
+  // lower than its rotations): every position cuts every cell.
   const std::size_t lowered = static_cast<std::size_t>(whole.axis_cell + 360) * whole.nx + whole.axis_cell + 10;
   ASSERT_FALSE(std::isnan(whole.z_mm[lowered]));
   whole.z_mm[lowered] -= 0.01;

@@ -61,6 +61,19 @@ std::string summary_table(const job::Job& job, const std::string& out_dir, const
                          s.sim_seconds);
     }
   }
+  if (!result.parts.empty()) {
+    out += fmt::format("  each part after its last simulated operation, its material model cut from the blank or from "
+                       "the design + verify_allowance_mm:\n  {:<16} {:<9} {:<16} {:>10} {:>12} {:>12} {:>12}  {}\n",
+                       "part", "from", "last operation", "gouge", "max scallop", "most left", "against", "where [mm]");
+    for (const job::PartSummary& p : result.parts) {
+      const bool finish = p.relative_to == "design";
+      out += fmt::format("  {:<16} {:<9} {:<16} {:>7.3f} um {:>12} {:>9.4f} mm {:>12}  ({:.2f}, {:.2f})\n", p.part,
+                         p.begun_from == "blank" ? "blank" : "allowance", p.operations.back(), 1e3 * p.max_gouge_mm,
+                         finish ? fmt::format("{:.3f} um", 1e3 * p.max_scallop_mm) : std::string("-"), p.most_left_mm,
+                         finish ? std::string("design") : fmt::format("design+{}", p.stock_to_leave_mm),
+                         p.most_left_x_mm, p.most_left_y_mm);
+    }
+  }
   return out;
 }
 

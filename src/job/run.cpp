@@ -155,6 +155,7 @@ json summary_json(const OperationSummary& s, const fs::path& staged) {
           {"simulated_max_axial_engagement_mm", to_target ? simulated(s.sim_max_axial_engagement_mm) : json()},
           {"simulated_material_from", s.verified ? json(s.material_from) : json()},
           {"simulated_rapid_hits", simulated(s.sim_rapid_hits)},
+          {"simulated_most_left_xy_mm", s.verified ? json::array({s.sim_most_left_x_mm, s.sim_most_left_y_mm}) : json()},
           {"files", files}};
 }
 
@@ -295,6 +296,8 @@ void simulate(const Operation& op, const toolpath::Tool& tool, const surface::Pa
   s.sim_max_scallop_mm = d.max_scallop_mm;
   s.sim_mean_scallop_mm = d.mean_scallop_mm;
   s.sim_root_residual_mm = d.max_outside_band_mm;
+  s.sim_most_left_x_mm = d.max_outside_band_xy.x();
+  s.sim_most_left_y_mm = d.max_outside_band_xy.y();
   s.sim_root_residual_capped = d.outside_band_capped && material.assumed;
   s.sim_uncut_band_area_mm2 = d.uncut_band_area_mm2;
   s.sim_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -368,6 +371,8 @@ void simulate_to_target(const Operation& op, const toolpath::Tool& tool, const s
   s.verified = true;
   s.sim_max_gouge_mm = std::max(0.0, -d.min_mm);
   s.sim_max_left_mm = d.max_mm;
+  s.sim_most_left_x_mm = d.max_xy.x();
+  s.sim_most_left_y_mm = d.max_xy.y();
   s.sim_mean_left_mm = d.mean_mm;
   s.sim_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const json rapids = rapid_hits_json(program_cut, material, s);
@@ -670,13 +675,59 @@ RunResult run_job(const Job& job, const fs::path& out_dir, const RunOptions& opt
   for (std::size_t i = 0; i < job.operations.size(); ++i) {
     if (simulated(job.operations[i], options)) last_simulated[job.operations[i].part] = i;
   }
+  std::map<surface::PartKind, PartSummary> parts;  // the chain of each part's model so far
+  std::vector<surface::PartKind> part_order;
   for (std::size_t i = 0; i < job.operations.size(); ++i) {
     const Operation& op = job.operations[i];
+    const bool begins = !materials.contains(op.part);
     result.operations.push_back(run_operation(job, op, checkers, materials, staging, options, shown, sheet, steps));
+    const OperationSummary& s = result.operations.back();
     const auto last = last_simulated.find(op.part);
-    if (!result.operations.back().verified || (last != last_simulated.end() && last->second == i)) materials.erase(op.part);
+    if (!s.verified || (last != last_simulated.end() && last->second == i)) materials.erase(op.part);
+    if (!s.verified) {
+      parts.erase(op.part);
+      continue;
+    }
+    PartSummary& part = parts[op.part];
+    if (begins) {
+      part = PartSummary{};
+      part.part = s.part;
+      part.begun_from = s.material_from;
+    }
+    if (std::find(part_order.begin(), part_order.end(), op.part) == part_order.end()) part_order.push_back(op.part);
+    part.operations.push_back(op.name);
+    const bool finish = op.kind == OperationKind::Finish;
+    part.relative_to = finish ? "design" : "target";
+    part.stock_to_leave_mm = op.check.stock_to_leave_mm;
+    part.max_gouge_mm = s.sim_max_gouge_mm;
+    part.max_scallop_mm = finish ? s.sim_max_scallop_mm : 0.0;
+    part.mean_scallop_mm = finish ? s.sim_mean_scallop_mm : 0.0;
+    part.most_left_mm = finish ? s.sim_root_residual_mm : s.sim_max_left_mm;
+    part.most_left_x_mm = s.sim_most_left_x_mm;
+    part.most_left_y_mm = s.sim_most_left_y_mm;
+    part.ok = part.ok && s.ok;
     ops.push_back(summary_json(result.operations.back(), staging.dir()));
     ops.back()["settings"] = operation_settings_json(op);
+  }
+  json parts_json = json::array();
+  for (const surface::PartKind kind : part_order) {
+    const auto it = parts.find(kind);
+    if (it == parts.end()) continue;  // its chain ended with an operation that was not simulated
+    const PartSummary& p = it->second;
+    result.parts.push_back(p);
+    const bool finish = p.relative_to == "design";
+    parts_json.push_back({{"part", p.part},
+                          {"operations", p.operations},
+                          {"begun_from", p.begun_from},
+                          {"relative_to", p.relative_to},
+                          {"stock_to_leave_mm", p.stock_to_leave_mm},
+                          {"max_gouge_mm", p.max_gouge_mm},
+                          {"max_scallop_mm", finish ? json(p.max_scallop_mm) : json()},
+                          {"mean_scallop_mm", finish ? json(p.mean_scallop_mm) : json()},
+                          {"most_left_mm", p.most_left_mm},
+                          {"most_left_xy_mm", {p.most_left_x_mm, p.most_left_y_mm}},
+                          {"deviation_file", p.operations.back() + ".deviation.json"},
+                          {"ok", p.ok}});
   }
   std::vector<fs::path> job_files;
   if (options.preview) {
@@ -726,6 +777,7 @@ RunResult run_job(const Job& job, const fs::path& out_dir, const RunOptions& opt
                    {"setups", sheet.setups_json()},
                    {"tools", tools_json(job)},
                    {"operations", ops},
+                   {"parts", parts_json},
                    {"files", files_json(job_files, staging.dir())},
                    {"removed_files", removed},
                    {"ok", result.ok()}};

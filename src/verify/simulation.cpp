@@ -556,6 +556,7 @@ struct RowDeviation {
   double scallop_sum = 0.0;
   double max_scallop = 0.0;
   double max_outside = 0.0;
+  std::size_t max_outside_cell = 0;
   bool outside_capped = false;
   std::size_t cells = 0, band_cells = 0, uncut_band_cells = 0;
 };
@@ -608,7 +609,10 @@ DeviationReport deviation(const HeightField& f, const surface::PartFaces& part, 
         row.scallop_sum += std::max(d, 0.0);
         if (uncut) ++row.uncut_band_cells;
       } else {
-        row.max_outside = std::max(row.max_outside, d);
+        if (d > row.max_outside) {
+          row.max_outside = d;
+          row.max_outside_cell = i;
+        }
         row.outside_capped = row.outside_capped || uncut;
       }
     }
@@ -621,7 +625,11 @@ DeviationReport deviation(const HeightField& f, const surface::PartFaces& part, 
     }
     sum += row.scallop_sum;
     r.max_scallop_mm = std::max(r.max_scallop_mm, row.max_scallop);
-    r.max_outside_band_mm = std::max(r.max_outside_band_mm, row.max_outside);
+    if (row.max_outside > r.max_outside_band_mm) {
+      r.max_outside_band_mm = row.max_outside;
+      r.max_outside_band_xy =
+          f.center_of(static_cast<int>(row.max_outside_cell % f.nx), static_cast<int>(row.max_outside_cell / f.nx));
+    }
     r.outside_band_capped = r.outside_band_capped || row.outside_capped;
     r.cells += row.cells;
     r.band_cells += row.band_cells;

@@ -480,6 +480,20 @@ TEST(RunCommand, AProcessFromTheBlankIsSimulatedOnOneMaterialModelAndARapidIntoI
   EXPECT_EQ(dev["material_from"], "cam_semi");
   EXPECT_EQ(dev["material_resolution_mm"], 0.1);  // the model was cut on 0.1 mm cells before this one's 0.05
   EXPECT_EQ(dev["cell_mm"], 0.05);
+  // The part's final state: the finishing's figures against the design, the chain that made it.
+  ASSERT_EQ(report["parts"].size(), 1u);
+  const auto& part = report["parts"][0];
+  EXPECT_EQ(part["part"], "wave_generator");
+  EXPECT_EQ(part["begun_from"], "blank");
+  EXPECT_EQ(part["operations"], nlohmann::json::array({"cam_rough", "cam_semi", "cam_finish"}));
+  EXPECT_EQ(part["relative_to"], "design");
+  EXPECT_EQ(part["max_scallop_mm"], finish["simulated_max_scallop_mm"]);
+  EXPECT_EQ(part["most_left_mm"], finish["simulated_root_residual_mm"]);
+  EXPECT_EQ(part["most_left_xy_mm"], finish["simulated_most_left_xy_mm"]);
+  const double r_left = std::hypot(part["most_left_xy_mm"][0].get<double>(), part["most_left_xy_mm"][1].get<double>());
+  EXPECT_TRUE(r_left < 38.0 + 1e-9 || r_left > 41.0 - 1e-9) << r_left;  // outside the band the finishing made
+  EXPECT_TRUE(part["ok"].get<bool>());
+  EXPECT_NE(r.out.find("each part after its last simulated operation"), std::string::npos) << r.out;
 
   // The semi-finishing leaves 0.8 mm (more than the roughing left: it cuts nothing) and the finishing's approach
   // rapid ends 0.01 mm above its retract height: into that material. The simulation finds it; the program goes.

@@ -19,7 +19,7 @@ namespace helicam::job {
 struct OperationSummary {
   std::string name;
   std::string part;                    ///< "wave_generator", "end_face_gear"
-  std::string kind;                    ///< "finish" or "rough" (operation_kind_name)
+  std::string kind;                    ///< "finish", "rough" or "semi_finish" (operation_kind_name)
   bool ok = false;                     ///< planned, and clean after the operation's gouge response
   std::string error;                   ///< why not, when !ok
   bool input_error = false;            ///< the failure is bad input (a pose the machine cannot reach), not a check
@@ -68,12 +68,31 @@ struct OperationSummary {
   std::string material_from;           ///< simulated: what the material model was before it ("blank", "design +
                                        ///< verify_allowance_mm", or the operation that last cut the part)
   int sim_rapid_hits = 0;              ///< simulated: rapids (G0) that meet material
+  double sim_most_left_x_mm = 0.0;     ///< simulated: where the most material is left (a finishing's outside the band,
+  double sim_most_left_y_mm = 0.0;     ///< another's above its target), part frame [mm]
   double sim_seconds = 0.0;            ///< simulation time [s]
   std::vector<std::filesystem::path> files;  ///< written for this operation
 };
 
+/// A part after the last of its simulated operations: what the material model then holds against the design (a
+/// finishing's figures) or against that operation's target (a roughing's or a semi-finishing's).
+struct PartSummary {
+  std::string part;                    ///< "wave_generator", ...
+  std::vector<std::string> operations; ///< the simulated operations that cut the model, in order (the first began it)
+  std::string begun_from;              ///< what the model began as: "blank" or "design + verify_allowance_mm"
+  std::string relative_to;             ///< "design", or "target" (the design + the last operation's stock to leave)
+  double stock_to_leave_mm = 0.0;      ///< the last operation's [mm]
+  double max_gouge_mm = 0.0;           ///< deepest cut below the design (or below the target by the last cut) [mm]
+  double max_scallop_mm = 0.0;         ///< finishing: most material in the reachable band [mm]
+  double mean_scallop_mm = 0.0;        ///< finishing: mean material in the band [mm]
+  double most_left_mm = 0.0;           ///< most material left: a finishing's outside the band, else above the target [mm]
+  double most_left_x_mm = 0.0, most_left_y_mm = 0.0;  ///< where [mm]
+  bool ok = true;                      ///< every operation of the chain ok
+};
+
 struct RunResult {
   std::vector<OperationSummary> operations;
+  std::vector<PartSummary> parts;      ///< every part with a simulated operation, in the order of their first
   nlohmann::json report;               ///< what DIR/report.json holds
   bool ok() const;                     ///< every operation ok
 };

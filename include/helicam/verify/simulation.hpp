@@ -160,6 +160,7 @@ struct DeviationReport {
   double mean_scallop_mm = 0.0;      ///< mean material left inside the band [mm]
   double max_outside_band_mm = 0.0;  ///< most material left in the root regions (selected flanks and radii, outside
                                      ///< the band), capped by the allowance [mm]
+  Eigen::Vector2d max_outside_band_xy = Eigen::Vector2d::Zero();  ///< where the most of it is [mm]
   bool outside_band_capped = false;  ///< some root cell was never cut: the residual there is >= the allowance
   std::size_t cells = 0;             ///< cells compared
   std::size_t band_cells = 0;        ///< cells inside the reachable band

@@ -490,7 +490,7 @@ std::vector<Operation> read_operations(const toml::array* tables, const Job& job
     // Default: the tool's place among the [[tool]] tables, so that each tool has its own T number.
     const int default_number = tool ? static_cast<int>(tool - job.tools.data()) + 1 : op.tool_number;
     op.tool_number = t.integer_in("tool_number", "the T and H number", 1, kMaxToolNumber).value_or(default_number);
-    if (!finish) op.simulation.cell_mm = kDefaultRoughCell_mm;
+    if (op.kind != OperationKind::Finish) op.simulation.cell_mm = kDefaultRoughCell_mm;  // measured against a target
     read_verify_keys(t, *table, job, op);
     std::vector<Diagnostic> check_problems = collision::validate(op.check);
     for (auto& d : check_problems) {

@@ -359,7 +359,10 @@ void simulate_to_target(const Operation& op, const toolpath::Tool& tool, const s
   const double error_mm = 0.5 * op.check.gouge_tolerance_mm;
   const double curvature_radius = tool.shape == toolpath::ToolShape::Flat ? tool.radius_mm : toolpath::corner_radius_of(tool);
   const double step_mm = verify::motion_step_mm(curvature_radius, error_mm);
-  verify::ProgramMotion motion = machine_motion(op, tool, program, step_mm, error_mm, execution);
+  // A flat bottom's staircase needs the tip's rise bounded too; a ball's sweep between samples is bounded by the step
+  // in every direction.
+  const double rise_mm = tool.shape == toolpath::ToolShape::Ball ? core::unbounded : error_mm;
+  verify::ProgramMotion motion = machine_motion(op, tool, program, step_mm, rise_mm, execution);
   const std::size_t n_positions = motion.positions.size();
   const verify::ProgramCut program_cut =
       verify::cut_program(field, tool, std::move(motion), sim, op.check.gouge_tolerance_mm, execution);
@@ -389,7 +392,7 @@ void simulate_to_target(const Operation& op, const toolpath::Tool& tool, const s
                        {"stock_to_leave_mm", op.check.stock_to_leave_mm},
                        {"cell_mm", op.simulation.cell_mm},
                        {"motion_step_mm", step_mm},
-                       {"motion_rise_mm", error_mm},
+                       {"motion_rise_mm", tool.shape == toolpath::ToolShape::Ball ? json() : json(rise_mm)},
                        {"cells", d.cells},
                        {"min_mm", d.min_mm},
                        {"min_xy_mm", {d.min_xy.x(), d.min_xy.y()}},
@@ -682,6 +685,8 @@ RunResult run_job(const Job& job, const fs::path& out_dir, const RunOptions& opt
     const bool begins = !materials.contains(op.part);
     result.operations.push_back(run_operation(job, op, checkers, materials, staging, options, shown, sheet, steps));
     const OperationSummary& s = result.operations.back();
+    ops.push_back(summary_json(s, staging.dir()));
+    ops.back()["settings"] = operation_settings_json(op);
     const auto last = last_simulated.find(op.part);
     if (!s.verified || (last != last_simulated.end() && last->second == i)) materials.erase(op.part);
     if (!s.verified) {
@@ -706,8 +711,6 @@ RunResult run_job(const Job& job, const fs::path& out_dir, const RunOptions& opt
     part.most_left_x_mm = s.sim_most_left_x_mm;
     part.most_left_y_mm = s.sim_most_left_y_mm;
     part.ok = part.ok && s.ok;
-    ops.push_back(summary_json(result.operations.back(), staging.dir()));
-    ops.back()["settings"] = operation_settings_json(op);
   }
   json parts_json = json::array();
   for (const surface::PartKind kind : part_order) {

@@ -49,11 +49,24 @@ std::string outputs_summary(const fs::path& out, const json& report) {
                      op["passes"].get<int>(), op["poses"].get<long>(), op["blocks"].get<long>(),
                      op["arc_blocks"].get<long>(), op["cut_length_mm"].get<double>() / 1000.0,
                      op["machining_time_min"].get<double>(), op["cycle_time_min"].get<double>());
-    s += fmt::format("{} band {:.0f}% residual {:.4f} mm gouge {:.2f} um clearance {} scallop target {} mm\n", name,
-                     100.0 * op["min_band_fraction"].get<double>(), op["max_root_residual_mm"].get<double>(),
-                     1000.0 * std::max(0.0, op["worst_gouge_mm"].get<double>()),
-                     clearance >= 0.0 ? fmt::format("{:.3f} mm", clearance) : "clear", op["scallop_target_mm"].get<double>());
-    if (op["verified"].get<bool>()) {
+    const std::string gouge = fmt::format("gouge {:.2f} um clearance {}", 1000.0 * std::max(0.0, op["worst_gouge_mm"].get<double>()),
+                                          clearance >= 0.0 ? fmt::format("{:.3f} mm", clearance) : "clear");
+    if (op["kind"] == "rough") {
+      s += fmt::format("{} layers {} rings {} {} stock to leave {} mm\n", name, op["layers"].get<int>(),
+                       op["rings"].get<int>(), gouge, op["stock_to_leave_mm"].get<double>());
+    } else {
+      s += fmt::format("{} band {:.0f}% residual {:.4f} mm {} scallop target {} mm stock to leave {} mm\n", name,
+                       100.0 * op["min_band_fraction"].get<double>(), op["max_root_residual_mm"].get<double>(), gouge,
+                       op["scallop_target_mm"].get<double>(), op["stock_to_leave_mm"].get<double>());
+    }
+    if (op["verified"].get<bool>() && op["kind"] != "finish") {
+      s += fmt::format("{} simulated from {} below the target {:.3f} um most left {:.4f} mm mean left {:.4f} mm removed "
+                       "{:.0f} mm3 air cut {:.1f}% depth of cut {:.3f} mm\n",
+                       name, op["simulated_material_from"].get<std::string>(), 1e3 * op["simulated_max_gouge_mm"].get<double>(),
+                       op["simulated_max_left_mm"].get<double>(), op["simulated_mean_left_mm"].get<double>(),
+                       op["simulated_removed_mm3"].get<double>(), 100.0 * op["simulated_air_cut_fraction"].get<double>(),
+                       op["simulated_max_axial_engagement_mm"].get<double>());
+    } else if (op["verified"].get<bool>()) {
       s += fmt::format("{} simulated gouge {:.3f} um max scallop {:.3f} um mean scallop {:.3f} um residual {:.4f} mm "
                        "uncut {:.3f} mm2\n",
                        name, 1e3 * op["simulated_max_gouge_mm"].get<double>(), 1e3 * op["simulated_max_scallop_mm"].get<double>(),
@@ -70,9 +83,11 @@ TEST_P(Sample, RunWritesWhatItReportsAndTheProgramsRunInLinuxCnc) {
   const std::string name = GetParam();
   const fs::path out = fs::temp_directory_path() / ("helicam-e2e-" + name);
   fs::remove_all(out);
-  const auto r = run_command(kExe + " run samples/" + name + ".toml --set operation.cam_finish.verify=true --out " +
-                                 out.string(),
-                             kSource);
+  // D2 is the whole process: its cam is simulated from the blank through roughing, semi-finishing and finishing.
+  const std::string verify = name == "d2" ? " --set operation.cam_rough.verify=true --set operation.cam_semi.verify=true"
+                                            " --set operation.cam_finish.verify=true"
+                                          : " --set operation.cam_finish.verify=true";
+  const auto r = run_command(kExe + " run samples/" + name + ".toml" + verify + " --out " + out.string(), kSource);
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("cam_finish"), std::string::npos);
   EXPECT_NE(r.out.find("simulated cut"), std::string::npos);
@@ -90,15 +105,17 @@ TEST_P(Sample, RunWritesWhatItReportsAndTheProgramsRunInLinuxCnc) {
     }
   };
   check_files(report["files"]);
-  ASSERT_EQ(report["operations"].size(), 2u);
+  ASSERT_EQ(report["operations"].size(), name == "d2" ? 6u : 2u);
   for (const json& op : report["operations"]) {
     check_files(op["files"]);
     EXPECT_TRUE(op["ok"].get<bool>()) << op.dump();
     EXPECT_GT(op["passes"].get<int>(), 10);
     EXPECT_GT(op["blocks"].get<int>(), 100);
     EXPECT_GT(op["machining_time_min"].get<double>(), 1.0);
-    EXPECT_LE(op["worst_gouge_mm"].get<double>(), 0.5e-3);
-    EXPECT_GT(op["min_band_fraction"].get<double>(), 0.5);
+    EXPECT_EQ(op["gouge_events"].get<int>(), 0);
+    if (op["kind"] != "rough") {
+      EXPECT_GT(op["min_band_fraction"].get<double>(), 0.5);
+    }
   }
   EXPECT_GT(listed, 8u);
   // The golden outputs (of D2, the sample scripts/sample.sh runs).
@@ -120,8 +137,18 @@ TEST_P(Sample, RunWritesWhatItReportsAndTheProgramsRunInLinuxCnc) {
   for (const json& op : report["operations"]) {
     EXPECT_NE(page.dom.find("<tr data-operation=\"" + op["name"].get<std::string>() + "\""), std::string::npos);
   }
-  // The cam's simulated cut: no gouge beyond the tolerance, the scallop within its target (+ simulation error).
-  const json& cam = report["operations"][0];
+  // The cam's simulated cut: no gouge beyond the tolerance, the scallop within its target (+ simulation error); for
+  // D2 from the blank, on the material its roughing and semi-finishing left.
+  const json& cam = report["operations"][name == "d2" ? 2 : 0];
+  EXPECT_EQ(cam["name"], "cam_finish");
+  ASSERT_EQ(report["parts"].size(), 1u);
+  EXPECT_EQ(report["parts"][0]["begun_from"], name == "d2" ? "blank" : "design + verify_allowance_mm");
+  EXPECT_EQ(report["parts"][0]["max_scallop_mm"], cam["simulated_max_scallop_mm"]);
+  if (name == "d2") {
+    EXPECT_EQ(cam["simulated_material_from"], "cam_semi");
+    EXPECT_FALSE(cam["simulated_root_residual_capped"].get<bool>());  // measured on what the process left
+    EXPECT_EQ(report["operations"][1]["simulated_material_from"], "cam_rough");
+  }
   ASSERT_TRUE(cam["verified"].get<bool>());
   EXPECT_LT(cam["simulated_max_gouge_mm"].get<double>(), 1e-3);
   EXPECT_LT(cam["simulated_max_scallop_mm"].get<double>(), 0.002 + 0.0002);
@@ -129,11 +156,12 @@ TEST_P(Sample, RunWritesWhatItReportsAndTheProgramsRunInLinuxCnc) {
   const json deviation = json::parse(slurp(out / "cam_finish.deviation.json"));
   EXPECT_EQ(deviation["max_scallop_mm"], cam["simulated_max_scallop_mm"]);
 
-  // Both programs through LinuxCNC's own interpreter.
+  // Every program through LinuxCNC's own interpreter.
   const fs::path scratch = out.string() + "-rs274";
   fs::remove_all(scratch);
   fs::create_directories(scratch);
-  for (const char* program : {"cam_finish.ngc", "gear_finish.ngc"}) {  // with the tool table helicam wrote
+  for (const json& op : report["operations"]) {  // with the tool table helicam wrote
+    const std::string program = op["name"].get<std::string>() + ".ngc";
     const auto rs = run_command("rs274 -t " + (out / "tool.tbl").string() + " -g " + (out / program).string() +
                                 " canon.txt", scratch);
     EXPECT_EQ(rs.exit_code, 0) << program << rs.err;

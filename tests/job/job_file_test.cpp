@@ -384,7 +384,7 @@ TEST(JobFile, SemiFinishingTakesTheFinishingKeysAndItsStockToLeave) {
   EXPECT_EQ(d.plan.chord_tolerance_mm, kDefaultSemiChordTolerance_mm);
   EXPECT_EQ(d.check.gouge_tolerance_mm, kDefaultSemiGougeTolerance_mm);
   EXPECT_EQ(d.post_tolerance_mm, 0.5 * kDefaultSemiGougeTolerance_mm);
-  EXPECT_EQ(d.simulation.cell_mm, verify::SimulationOptions{}.cell_mm);
+  EXPECT_EQ(d.simulation.cell_mm, kDefaultRoughCell_mm);  // measured against its target, as a roughing
   // A finishing leaves no stock.
   EXPECT_EQ(parse_job(kD2 + kTools, "j.toml").operations[0].check.stock_to_leave_mm, 0.0);
 }

@@ -54,7 +54,7 @@ std::string operation_kind_name(OperationKind kind);
 /// (also its motion miss: a flat end's motion samples lie two of it apart) [mm].
 inline constexpr double kDefaultRoughChordTolerance_mm = 0.005;
 inline constexpr double kDefaultRoughGougeTolerance_mm = 0.01;
-/// A roughing's simulation grid where the job file gives none (verify_cell_mm) [mm].
+/// A roughing's and a semi-finishing's simulation grid where the job file gives none (verify_cell_mm) [mm].
 inline constexpr double kDefaultRoughCell_mm = 0.05;
 /// A semi-finishing's defaults: the stock it leaves for the finish, its scallop, chord and gouge tolerances [mm].
 inline constexpr double kDefaultSemiStock_mm = 0.05;

@@ -82,6 +82,27 @@ class Builder {
     return b;
   }
 
+  /// Keeps the linear joints of the block `b` follows where a feed block that turns a rotary would move them by less
+  /// than 0.4 of the tip tolerance: the noise of solving X Y Z for a rounded rotary. LinuxCNC runs a G93 block whose
+  /// linear motion is that small at the rotary's top speed, whatever its F (a roughing ring measured 8x too fast, tests/
+  /// motion): without it the block is a pure rotation, run in its inverse time. The deviation checks see the block as
+  /// it is emitted, so the tip stays within the tolerance.
+  void hold_tiny_linear(MotionBlock& b, const MotionBlock& before) const {
+    if (b.rapid || m_.interpolation == Interpolation::Tcp || m_.rotary.empty()) return;
+    bool turns = false;
+    for (std::size_t i = 0; i < m_.rotary.size(); ++i) turns = turns || b.joints.rotary_rad[i] != before.joints.rotary_rad[i];
+    if (!turns) return;
+    for (int k = 0; k < 3; ++k) {
+      if (std::abs(b.joints.xyz_mm[k] - before.joints.xyz_mm[k]) < kTinyLinearShare * o_.tip_tolerance_mm) {
+        b.joints.xyz_mm[k] = before.joints.xyz_mm[k];
+        b.program.xyz_mm[k] = before.program.xyz_mm[k];
+      }
+    }
+  }
+
+  /// The share of the tip tolerance a rotating feed block's linear joints may be held at the previous block's.
+  static constexpr double kTinyLinearShare = 0.4;
+
   void push(MotionBlock b) {
     last_ = b;
     has_last_ = true;
@@ -300,6 +321,7 @@ class Builder {
     }
     MotionBlock b0 = last_;
     MotionBlock b1 = block(end, planned(1.0), false, index);
+    hold_tiny_linear(b1, b0);
     piece(planned, hint_at, b0, 0.0, b1, 1.0, 0, feed, length, index);
   }
 
@@ -340,7 +362,8 @@ class Builder {
       }
       const double tm = 0.5 * (t0 + t1);
       const Joints jm = solve(planned(tm), hint_at(tm, lerp(b0.joints, b1.joints, 0.5)), index);
-      const MotionBlock bm = block(jm, planned(tm), false, -1);
+      MotionBlock bm = block(jm, planned(tm), false, -1);
+      hold_tiny_linear(bm, b0);
       ++out_.stats.split_blocks;
       piece(planned, hint_at, b0, t0, bm, tm, depth + 1, feed, length, index);
       piece(planned, hint_at, bm, tm, b1, t1, depth + 1, feed, length, index);

@@ -36,6 +36,11 @@ helicam_motion_test(motion_cam_prefix OPERATION cam_finish POSES 500 SPEEDUP 4
                     PLAN ${motion_plan} FIXTURE motion_d2 LABEL motion TIMEOUT 300)
 helicam_motion_test(motion_gear_prefix OPERATION gear_finish SET ${motion_gear_set} POSES 1000 SPEEDUP 4
                     PLAN ${motion_plan} FIXTURE motion_d2 LABEL motion TIMEOUT 240)
+# The cam's roughing from the blank: its first 120 poses (124 blocks, 2.1 min of machine time: the approach above the
+# blank, the helical ramp into the first layer, its rings of circles and helices, the steps between rings). A ring's
+# circle is a block of C alone: with a tiny X Y Z part LinuxCNC ran it at C's top speed, 8x the programmed feed.
+helicam_motion_test(motion_cam_rough_prefix OPERATION cam_rough POSES 120 SPEEDUP 4
+                    PLAN ${motion_plan} FIXTURE motion_d2 LABEL motion TIMEOUT 240)
 # Registered with -DHELICAM_MOTION_LONG=ON only. Label motion-long (`ctest -L motion-long`): the whole sample job
 # planned (minutes), the whole cam program (804 blocks, 14.3 min of machine time, about 4 min at 4x) with its root
 # passes, and the first 2 000 blocks of the sample's gear program. Label motion-whole (`ctest -L motion-whole`):

@@ -42,6 +42,47 @@ TEST(Program, ScrewIsOneExactBlockOnXyzc) {
   EXPECT_LT(p.stats.max_tip_deviation_mm, 1e-4);
 }
 
+TEST(Program, ARingOfCirclesIsPureRotationsOnXyzc) {
+  // A roughing's ring: a flat end at r = 45 turned round the part axis in 37 circle pieces of odd angles (every end of
+  // C rounded to 1e-4 deg, X Y solved for it). LinuxCNC runs a G93 block with a tiny linear part at the rotary's top
+  // speed, so no block may move X, Y or Z: each is C alone, and the tip stays within the tolerance.
+  using toolpath::FeedKind;
+  toolpath::Toolpath tp;
+  tp.ball_radius_mm = 2.0;
+  tp.shape = toolpath::ToolShape::Flat;
+  tp.poses.push_back(test::pose_at({45.0, 0.0, 20.0}, Eigen::Vector3d::UnitZ(), FeedKind::Rapid));
+  tp.poses.push_back(test::pose_at({45.0, 0.0, 4.0}, Eigen::Vector3d::UnitZ(), FeedKind::Plunge));
+  tp.moves.emplace_back(toolpath::LinearMove{});
+  for (int k = 0; k < 37; ++k) {
+    const toolpath::ScrewMove s{-(0.17 + 0.0123457 * k), 0.0};
+    toolpath::Pose next = toolpath::screw_pose(tp.poses.back(), s, s.angle_rad);
+    next.feed = FeedKind::Feed;
+    tp.poses.push_back(next);
+    tp.moves.emplace_back(s);
+  }
+  const Machine m = test::shipped("linuxcnc-xyzc");
+  ProgramOptions o;
+  o.tip_tolerance_mm = 0.005;
+  const MachineProgram p = make_program(to_moves(tp), m, o);
+  const auto b = motions(p);
+  int rings = 0;
+  for (std::size_t i = 1; i < b.size(); ++i) {
+    if (b[i].rapid || b[i].joints.rotary_rad[0] == b[i - 1].joints.rotary_rad[0]) continue;
+    ++rings;
+    EXPECT_EQ(b[i].joints.xyz_mm, b[i - 1].joints.xyz_mm) << i;
+    EXPECT_EQ(b[i].program.xyz_mm, b[i - 1].program.xyz_mm) << i;
+  }
+  EXPECT_GE(rings, 37);
+  EXPECT_LE(p.stats.max_tip_deviation_mm, o.tip_tolerance_mm);
+  // Without the tolerance to hold them in (0.4 of it is below the rounding noise), the words are X Y as solved.
+  ProgramOptions tight = o;
+  tight.tip_tolerance_mm = 1e-5;
+  const auto t = motions(make_program(to_moves(tp), m, tight));
+  int moved = 0;
+  for (std::size_t i = 1; i < t.size(); ++i) moved += t[i].joints.xyz_mm != t[i - 1].joints.xyz_mm ? 1 : 0;
+  EXPECT_GT(moved, 5);
+}
+
 TEST(Program, ScrewIsOneExactBlockOnTrtWithTiltedAxis) {
   const Machine m = test::shipped("linuxcnc-xyzac-trt");
   const MachineProgram p = make_program(to_moves(test::sample_path(20.0 * kDeg)), m);

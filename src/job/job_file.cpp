@@ -39,9 +39,9 @@ const std::vector<std::string> kFinishKeys = {"strategy", "ordering", "flanks", 
     "r_max_mm", "axis", "lead_deg", "tilt_deg", "max_axis_step_deg", "rapids", "clearance_mm", "retract_mm",
     "lead_radius_mm", "on_gouge", "verify_allowance_mm"};
 const std::vector<std::string> kRoughKeys = {"stepdown_mm", "stepover_mm", "stepover_fraction", "stock_to_leave_mm",
-                                             "entry_clearance_mm"};
+                                             "entry_clearance_mm", "ramp_angle_deg", "side_clearance_mm"};
 const std::vector<std::string> kOperationKeys = {"name", "kind", "part", "tool", "stepdown_mm", "stepover_mm",
-    "stepover_fraction", "stock_to_leave_mm", "entry_clearance_mm", "strategy", "ordering", "flanks", "scallop_mm", "chord_tolerance_mm",
+    "stepover_fraction", "stock_to_leave_mm", "entry_clearance_mm", "ramp_angle_deg", "side_clearance_mm", "strategy", "ordering", "flanks", "scallop_mm", "chord_tolerance_mm",
     "pencil_passes", "r_min_mm", "r_max_mm", "axis", "lead_deg", "tilt_deg", "max_axis_step_deg",
     "rapids", "clearance_mm", "retract_mm", "lead_radius_mm", "feed_mm_per_min",
     "rapid_mm_per_min", "on_gouge", "gouge_tolerance_mm", "body_clearance_mm", "verify",
@@ -312,6 +312,12 @@ void read_rough_keys(TableReader& t, const toml::table& table, Operation& op) {
   r.entry_clearance_mm = t.number_in("entry_clearance_mm", "the first ramp's height above the blank",
                                      toolpath::kMinTolerance_mm, kMaxTravel_mm, "mm")
                              .value_or(r.entry_clearance_mm);
+  r.ramp_angle_deg = t.number_in("ramp_angle_deg", "the steepest descent of a layer's ramp", kMinRampAngle_deg,
+                                 kMaxRampAngle_deg, "deg")
+                         .value_or(r.ramp_angle_deg);
+  r.side_clearance_mm = t.number_in("side_clearance_mm", "how far beyond a tooth end's sides its arcs take the tool",
+                                    toolpath::kMinTolerance_mm, kMaxTravel_mm, "mm")
+                            .value_or(r.side_clearance_mm);
   op.check.stock_to_leave_mm = r.stock_to_leave_mm;
 }
 

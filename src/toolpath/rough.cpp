@@ -19,14 +19,16 @@ constexpr double kSamePitch = 1e-9;
 /// Halvings of a piece before it is accepted whatever its error (2 pi / 2^30 rad: far below any tolerance).
 constexpr int kMaxHalvings = 30;
 
-/// C(theta) of one revolution (file comment of the header): the ring at CL radius rho whose floor puts the tip at
-/// f0 at theta0 and descends linearly to f1 at theta0 + 2 pi (f0 = f1 but on a ramp).
-struct Revolution {
+/// C(theta) of one sweep (file comment of the header): the CL point at radius rho from theta0 over the signed angle
+/// `span` (2 pi: a ring; a wedge's arcs run either way), its floor putting the tip at f0 at theta0 and descending
+/// linearly to f1 at theta0 + span (f0 = f1 but on a ramp).
+struct Sweep {
   const surface::PartFaces* part = nullptr;
   const Tool* grown = nullptr;
   double rho = 0.0;
   double corner = 0.0;  ///< the real tool's corner radius: the CL point's height above the tip [mm]
   double theta0 = 0.0;
+  double span = core::two_pi;
   double f0 = 0.0, f1 = 0.0;
 
   struct Sample {
@@ -38,7 +40,7 @@ struct Revolution {
   Sample at(double theta) const {
     Sample s;
     s.theta = theta;
-    const double floor_cl = f0 + (f1 - f0) * (theta - theta0) / core::two_pi + corner;
+    const double floor_cl = f0 + (f1 - f0) * (theta - theta0) / span + corner;
     s.z = floor_cl;
     if (std::optional<DropContact> c = drop_cutter(*part, rho * std::cos(theta), rho * std::sin(theta), *grown);
         c && c->center_mm.z() > floor_cl) {
@@ -50,21 +52,21 @@ struct Revolution {
 };
 
 /// Height of the screw from a to b at theta (linear in theta at constant radius).
-double on_chord(const Revolution::Sample& a, const Revolution::Sample& b, double theta) {
+double on_chord(const Sweep::Sample& a, const Sweep::Sample& b, double theta) {
   return a.z + (b.z - a.z) * (theta - a.theta) / (b.theta - a.theta);
 }
 
 /// Appends the samples after `a` up to and including `b` that make every piece within tol of C at its mid and
 /// quarter points (the caller passes half its chord tolerance: C's pieces are lines or concave, their chords'
 /// largest error lies between those points).
-void refine(const Revolution& rev, const Revolution::Sample& a, const Revolution::Sample& b, double tol, int depth,
-            std::vector<Revolution::Sample>& out) {
+void refine(const Sweep& rev, const Sweep::Sample& a, const Sweep::Sample& b, double tol, int depth,
+            std::vector<Sweep::Sample>& out) {
   const double h = b.theta - a.theta;
-  const Revolution::Sample m = rev.at(a.theta + 0.5 * h);
+  const Sweep::Sample m = rev.at(a.theta + 0.5 * h);
   bool fine = depth >= kMaxHalvings || std::abs(m.z - on_chord(a, b, m.theta)) <= tol;
   if (fine && depth < kMaxHalvings) {
     for (const double q : {0.25, 0.75}) {
-      const Revolution::Sample s = rev.at(a.theta + q * h);
+      const Sweep::Sample s = rev.at(a.theta + q * h);
       if (std::abs(s.z - on_chord(a, b, s.theta)) > tol) {
         fine = false;
         break;
@@ -79,38 +81,38 @@ void refine(const Revolution& rev, const Revolution::Sample& a, const Revolution
   refine(rev, m, b, tol, depth + 1, out);
 }
 
-/// The poses and screw moves of one revolution, the first pose included.
-struct RevolutionPath {
+/// The poses and screw moves of one sweep, the first pose included.
+struct SweepPath {
   std::vector<Pose> poses;
   std::vector<Move> moves;
 };
 
-RevolutionPath plan_revolution(const Revolution& rev, double tol) {
+SweepPath plan_sweep(const Sweep& rev, double tol) {
   // Every feature of C is at least the grown tool's footprint wide (it is a maximum over that footprint), so
   // samples half a footprint radius apart see them all; refine() then resolves them.
   const double reach = std::min(0.5 * rev.grown->radius_mm / rev.rho, 0.1);
-  const int n0 = std::max(16, static_cast<int>(std::ceil(core::two_pi / reach)));
-  std::vector<Revolution::Sample> samples{rev.at(rev.theta0)};
+  const int n0 = std::max(16, static_cast<int>(std::ceil(std::abs(rev.span) / reach)));
+  std::vector<Sweep::Sample> samples{rev.at(rev.theta0)};
   for (int k = 1; k <= n0; ++k) {
-    const Revolution::Sample b = rev.at(rev.theta0 + core::two_pi * k / n0);
-    const Revolution::Sample a = samples.back();
+    const Sweep::Sample b = rev.at(rev.theta0 + rev.span * k / n0);
+    const Sweep::Sample a = samples.back();
     refine(rev, a, b, 0.5 * tol, 0, samples);
   }
   // Merge pieces of one pitch.
-  std::vector<Revolution::Sample> kept{samples.front()};
+  std::vector<Sweep::Sample> kept{samples.front()};
   for (std::size_t i = 1; i < samples.size(); ++i) {
     if (kept.size() >= 2) {
-      const Revolution::Sample& p = kept[kept.size() - 2];
-      const Revolution::Sample& q = kept.back();
+      const Sweep::Sample& p = kept[kept.size() - 2];
+      const Sweep::Sample& q = kept.back();
       const double pitch_pq = (q.z - p.z) / (q.theta - p.theta);
       const double pitch_qs = (samples[i].z - q.z) / (samples[i].theta - q.theta);
       if (std::abs(pitch_pq - pitch_qs) <= kSamePitch) kept.pop_back();
     }
     kept.push_back(samples[i]);
   }
-  RevolutionPath out;
+  SweepPath out;
   for (std::size_t i = 0; i < kept.size(); ++i) {
-    const Revolution::Sample& s = kept[i];
+    const Sweep::Sample& s = kept[i];
     Pose p;
     p.center_mm = {rev.rho * std::cos(s.theta), rev.rho * std::sin(s.theta), s.z};
     p.axis = Eigen::Vector3d::UnitZ();
@@ -163,6 +165,12 @@ std::vector<core::Diagnostic> validate(const RoughOptions& o) {
   if (!finite(o.entry_clearance_mm) || !(o.entry_clearance_mm > 0.0)) {
     out.push_back(problem("entry_clearance_mm", o.entry_clearance_mm, "must be > 0 mm"));
   }
+  if (!finite(o.ramp_angle_deg) || !(o.ramp_angle_deg > 0.0 && o.ramp_angle_deg < 90.0)) {
+    out.push_back(problem("ramp_angle_deg", o.ramp_angle_deg, "must be in (0, 90) deg"));
+  }
+  if (!finite(o.side_clearance_mm) || !(o.side_clearance_mm > 0.0)) {
+    out.push_back(problem("side_clearance_mm", o.side_clearance_mm, "must be > 0 mm"));
+  }
   return out;
 }
 
@@ -176,9 +184,6 @@ RoughPlan plan_rough(const surface::PartFaces& part, const surface::Stock& stock
   for (core::Diagnostic d : validate(tool)) {
     d.key = "tool." + d.key;
     problems.push_back(std::move(d));
-  }
-  if (!part.full_turn) {
-    problems.push_back(problem("part", 0.0, "the roughing rings go all round the part's axis: rough a cam or a gear"));
   }
   if (!problems.empty()) throw core::InvalidInput(std::move(problems));
 
@@ -201,34 +206,67 @@ RoughPlan plan_rough(const surface::PartFaces& part, const surface::Stock& stock
   const int layers = std::max(1, static_cast<int>(std::ceil((top - low) / o.stepdown_mm - 1e-9)));
   for (int k = 1; k <= layers; ++k) plan.layer_tip_z_mm.push_back(top - (top - low) * k / layers);
 
-  // Every revolution in cutting order: per layer a ramp on its first ring, then each ring; rings alternate
-  // outward-in and inward-out from layer to layer.
+  // A wedge's arcs run on until the tool stands side_clearance_mm beyond its angular sides, where the blank ends:
+  // the CL point at radius rho and angle phi_end + m is rho sin m >= R + c from the side's radial line.
+  if (!part.full_turn) {
+    const double clear = tool.radius_mm + o.side_clearance_mm;
+    const double margin = clear < part.r_inner_mm ? std::asin(clear / part.r_inner_mm) : core::unbounded;
+    if (!(part.phi_end_rad - part.phi_begin_rad + 2.0 * margin < core::two_pi)) {
+      throw core::InvalidInput({problem(
+          "tool.radius_mm", tool.radius_mm,
+          "with side_clearance_mm the tool cannot pass beside the wedge's angular sides at its inner radius " +
+              core::format_number(part.r_inner_mm) + " mm: allowed: a tool radius + side clearance well below it")});
+    }
+    plan.arc_begin_rad = part.phi_begin_rad - margin;
+    plan.arc_end_rad = part.phi_end_rad + margin;
+  }
+
+  // Every sweep in cutting order: per layer a ramp on its first ring, then each ring; rings alternate outward-in and
+  // inward-out from layer to layer. A full turn's sweeps are revolutions from theta = 0; a wedge's are its arcs, each
+  // from the side the previous one ended on (a zigzag). A ramp takes as many sweeps as keep its descent at most
+  // ramp_angle_deg steep along the CL path (at least one), back and forth along a wedge's first arc.
   struct Job {
-    Revolution rev;
+    Sweep rev;
     int ring = 0;
     bool ramp = false;
   };
   std::vector<Job> jobs;
   const int rings = static_cast<int>(plan.ring_radii_mm.size());
+  const double arc = plan.arc_end_rad - plan.arc_begin_rad;
+  const double ramp_slope = std::tan(core::deg_to_rad(o.ramp_angle_deg));
+  bool at_end = false;  // a wedge's next arc starts at arc_end_rad (else at arc_begin_rad)
+  const auto sweep = [&](double rho, double f0, double f1) {
+    Sweep rev{&part, &grown, rho, corner, 0.0, core::two_pi, f0, f1};
+    if (!part.full_turn) {
+      rev.theta0 = at_end ? plan.arc_end_rad : plan.arc_begin_rad;
+      rev.span = at_end ? -arc : arc;
+      at_end = !at_end;
+    }
+    return rev;
+  };
   double previous = top + o.entry_clearance_mm;
   for (int k = 0; k < layers; ++k) {
     const double f = plan.layer_tip_z_mm[static_cast<std::size_t>(k)];
     for (int i = 0; i < rings; ++i) {
       const int j = k % 2 == 0 ? i : rings - 1 - i;
-      Revolution rev{&part, &grown, plan.ring_radii_mm[static_cast<std::size_t>(j)], corner, 0.0, f, f};
+      const double rho = plan.ring_radii_mm[static_cast<std::size_t>(j)];
       if (i == 0) {
-        Revolution ramp = rev;
-        ramp.f0 = previous;
-        jobs.push_back({ramp, j, true});
+        const int n = std::max(1, static_cast<int>(std::ceil((previous - f) / (rho * arc * ramp_slope) - 1e-9)));
+        plan.ramp_passes.push_back(n);
+        for (int q = 0; q < n; ++q) {
+          const double f0 = q == 0 ? previous : previous + (f - previous) * q / n;
+          const double f1 = q + 1 == n ? f : previous + (f - previous) * (q + 1) / n;
+          jobs.push_back({sweep(rho, f0, f1), j, true});
+        }
       }
-      jobs.push_back({rev, j, false});
+      jobs.push_back({sweep(rho, f, f), j, false});
     }
     previous = f;
   }
-  std::vector<RevolutionPath> revs(jobs.size());
+  std::vector<SweepPath> revs(jobs.size());
   execution.add_total(jobs.size());
   core::parallel_for(jobs.size(), execution, [&](std::size_t i) {
-    revs[i] = plan_revolution(jobs[i].rev, o.chord_tolerance_mm);
+    revs[i] = plan_sweep(jobs[i].rev, o.chord_tolerance_mm);
     execution.add_done(1);
   }, 1);
 
@@ -237,10 +275,11 @@ RoughPlan plan_rough(const surface::PartFaces& part, const surface::Stock& stock
   path.shape = tool.shape;
   path.corner_radius_mm = tool.shape == ToolShape::Bull ? tool.corner_radius_mm : 0.0;
   for (std::size_t i = 0; i < jobs.size(); ++i) {
-    RevolutionPath& r = revs[i];
-    // The first revolution starts in the air above the blank (reached at rapid traverse). A revolution that starts
-    // where the previous one ended (a ring after its ramp, a ramp on the ring the previous layer ended on) goes on
-    // from there; any other is reached by a straight step from the previous ring at the same angle.
+    SweepPath& r = revs[i];
+    // The first sweep starts in the air above the blank (reached at rapid traverse). A sweep that starts where the
+    // previous one ended (a ring after its ramp, a ramp on the ring the previous layer ended on, a wedge's arc after
+    // the previous pass of its ramp) goes on from there; any other is reached by a straight step from the previous
+    // ring at the same angle (on a wedge beyond its side).
     std::size_t first = 0;
     if (i == 0) {
       r.poses.front().feed = FeedKind::Rapid;

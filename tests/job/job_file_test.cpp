@@ -363,6 +363,43 @@ TEST(JobFile, RoughingOperationsTakeAnyEndAndTheirOwnKeys) {
   EXPECT_EQ(parse_job(kD2 + kTools, "j.toml").operations[0].kind, OperationKind::Finish);  // the default kind
 }
 
+TEST(JobFile, AToothEndIsRoughedFromItsSectorBlankWithItsRampAndSideClearance) {
+  const std::string blank = "[[stock]]\npart = \"tooth_rear_end\"\nkind = \"annulus\"\nr_inner_mm = 29\n"
+                            "r_outer_mm = 46\nz_min_mm = -30\nz_max_mm = 1\n";
+  const std::string op = "[[operation]]\nname = \"r\"\nkind = \"rough\"\npart = \"tooth_rear_end\"\ntool = \"t\"\n";
+  const Job job = parse_job(tool_job("shape = \"flat\"\n") + op + "ramp_angle_deg = 5\nside_clearance_mm = 1.5\n" + blank,
+                            "j.toml");
+  ASSERT_EQ(job.operations.size(), 1u);
+  EXPECT_EQ(job.operations[0].part, surface::PartKind::ToothRearEnd);
+  EXPECT_EQ(job.operations[0].rough.ramp_angle_deg, 5.0);
+  EXPECT_EQ(job.operations[0].rough.side_clearance_mm, 1.5);
+  ASSERT_NE(job.stock_of(surface::PartKind::ToothRearEnd), nullptr);
+  const Job defaults = parse_job(tool_job("shape = \"flat\"\n") + op + blank, "j.toml");
+  EXPECT_EQ(defaults.operations[0].rough.ramp_angle_deg, toolpath::RoughOptions{}.ramp_angle_deg);
+  EXPECT_EQ(defaults.operations[0].rough.side_clearance_mm, toolpath::RoughOptions{}.side_clearance_mm);
+  // Out of range: the file, line, key, value and what is allowed; the roughing still needs its tooth end's blank.
+  struct Case {
+    std::string keys;
+    std::string key;
+    std::string value;
+    std::string says;
+  };
+  for (const Case& c : {Case{"ramp_angle_deg = 60\n", "operation[0].ramp_angle_deg", "60", "from 0.01 to 45 deg"},
+                        Case{"side_clearance_mm = 0\n", "operation[0].side_clearance_mm", "0", "from 1e-06 to 1000 mm"}}) {
+    const std::vector<core::Diagnostic> ds = rejected(tool_job("shape = \"flat\"\n") + op + c.keys + blank);
+    const auto it = std::find_if(ds.begin(), ds.end(), [&](const core::Diagnostic& d) { return d.key == c.key; });
+    ASSERT_NE(it, ds.end()) << c.key;
+    EXPECT_EQ(it->file, "job.toml");
+    EXPECT_GT(it->line, 0);
+    EXPECT_EQ(it->value, c.value);
+    EXPECT_NE(it->message.find(c.says), std::string::npos) << it->message;
+  }
+  const std::vector<core::Diagnostic> none = rejected(tool_job("shape = \"flat\"\n") + op);
+  ASSERT_FALSE(none.empty());
+  EXPECT_EQ(none.front().key, "operation[0].part");
+  EXPECT_NE(none.front().message.find("add a [[stock]] with part = \"tooth_rear_end\""), std::string::npos);
+}
+
 TEST(JobFile, RoughingAndFinishingKeysAreRefusedOnTheOtherKindAndARoughingNeedsItsBlank) {
   struct Case {
     std::string text;

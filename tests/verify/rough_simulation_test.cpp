@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "../support/designs.hpp"
+#include "../support/rough.hpp"
 #include "helicam/toolpath/drop_cutter.hpp"
 #include "helicam/toolpath/rough.hpp"
 #include "helicam/verify/positions.hpp"
@@ -46,11 +47,7 @@ TEST(RoughSimulation, TheRoughedCamIsNowhereBelowTheTargetAndNoHigherThanTheTool
   for (const toolpath::Tool& tool :
        {end_mill(toolpath::ToolShape::Flat, 2.0), end_mill(toolpath::ToolShape::Bull, 2.0, 0.5)}) {
     const surface::PartFaces cam = surface::wave_generator_faces(test::d2());
-    surface::Stock blank;
-    blank.r_inner_mm = cam.r_inner_mm;
-    blank.r_outer_mm = cam.r_outer_mm;
-    blank.z_min_mm = surface::part_extent(cam).z_min_mm;
-    blank.z_max_mm = surface::part_extent(cam).z_max_mm + 1.0;
+    const surface::Stock blank = test::blank_over(cam, 1.0);
     toolpath::RoughOptions ro;
     ro.stepdown_mm = 2.5;
     ro.stock_to_leave_mm = 0.2;
@@ -114,6 +111,45 @@ TEST(RoughSimulation, TheRoughedCamIsNowhereBelowTheTargetAndNoHigherThanTheTool
     EXPECT_GE(target.min_mm, -ro.chord_tolerance_mm);
     RecordProperty(toolpath::shape_name(tool.shape) + "_cusp_bound_um", std::to_string(cusp * 1e3));
     RecordProperty(toolpath::shape_name(tool.shape) + "_highest_above_reach_um", std::to_string(highest * 1e3));
+  }
+}
+
+TEST(RoughSimulation, ARoughedToothEndIsNowhereBelowTheTargetAndCutToItUpToItsSides) {
+  for (const surface::ToothEnd end : {surface::ToothEnd::Front, surface::ToothEnd::Rear}) {
+    const toolpath::Tool tool = end_mill(toolpath::ToolShape::Flat, 2.0);
+    const surface::PartFaces tooth = surface::tooth_end_faces(test::d2(), end);
+    const surface::Stock blank = test::blank_over(tooth, 1.0);
+    toolpath::RoughOptions ro;
+    ro.stepdown_mm = 0.3;
+    ro.stock_to_leave_mm = 0.2;
+    ro.chord_tolerance_mm = 2e-3;
+    const toolpath::RoughPlan plan = toolpath::plan_rough(tooth, blank, tool, ro);
+    // The whole wedge: its sector r 30..45 over its angular extent, and a cell beyond.
+    SimulationOptions o;
+    o.cell_mm = 0.05;
+    o.measure_engagement = true;
+    const double half = 0.5 * (tooth.phi_end_rad - tooth.phi_begin_rad);
+    o.region = Region{tooth.r_inner_mm * std::cos(half) - 0.1, tooth.r_outer_mm + 0.1,
+                      -tooth.r_outer_mm * std::sin(half) - 0.1, tooth.r_outer_mm * std::sin(half) + 0.1};
+    HeightField rough = make_blank(tooth, blank, o);
+    const CutStats stats = cut(rough, tool, positions_along(plan.path, 0.02), o);
+    const double layer = plan.layer_tip_z_mm.front() - plan.layer_tip_z_mm[1];
+    EXPECT_LE(stats.max_axial_engagement_mm, layer + 1e-6);  // no cut deeper than a layer, ramps included
+    EXPECT_GT(stats.max_axial_engagement_mm, 0.5 * layer);
+
+    // Nowhere below the target; the flat bottom leaves at most the cusp between rings on the wedge's flanks (slope
+    // q = |p| / rho along the arcs, level across them) above it, up to the sides: the arcs run past them.
+    const TargetDeviation target = deviation_from_target(rough, tooth, ro.stock_to_leave_mm);
+    EXPECT_GT(target.cells, 20000u);
+    EXPECT_GE(target.min_mm, -ro.chord_tolerance_mm);
+    EXPECT_LT(target.min_mm, 1e-3);  // it reaches the target
+    double q = 0.0;
+    for (const surface::Flank& f : tooth.flanks) q = std::max(q, std::abs(f.surface.pitch_mm_per_rad) / tooth.r_inner_mm);
+    const double Rg = tool.radius_mm + ro.stock_to_leave_mm, w = 0.5 * plan.stepover_mm;
+    const double cusp = q * (Rg - std::sqrt(Rg * Rg - w * w));
+    EXPECT_LE(target.max_mm, cusp + 0.01) << "at " << target.max_xy.transpose();
+    RecordProperty(std::string(end == surface::ToothEnd::Front ? "front" : "rear") + "_max_left_um",
+                   std::to_string(target.max_mm * 1e3));
   }
 }
 

@@ -9,6 +9,8 @@ namespace helicam::job {
 inline constexpr double kMaxDriveLength_mm = 10'000.0;  ///< drive radii, lift and part sizes: a drive 20 m across
 inline constexpr double kMaxToolLength_mm = 1'000.0;    ///< tool and holder lengths and radii
 inline constexpr double kMaxTravel_mm = 1'000.0;        ///< rapid clearance, retract: beyond any machine's travel
+inline constexpr double kMinRampAngle_deg = 0.01;       ///< a roughing's ramp: at least this steep (bounded length)
+inline constexpr double kMaxRampAngle_deg = 45.0;       ///< and no steeper (a ramp, not a plunge)
 inline constexpr double kMaxLeadRadius_mm = 100.0;      ///< lead-in/out arcs
 inline constexpr double kMaxBodyClearance_mm = 10.0;    ///< gap of the tool bodies to the part: the check looks at
                                                          ///< every mesh triangle that near each body piece

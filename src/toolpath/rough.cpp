@@ -59,14 +59,14 @@ double on_chord(const Sweep::Sample& a, const Sweep::Sample& b, double theta) {
 /// Appends the samples after `a` up to and including `b` that make every piece within tol of C at its mid and
 /// quarter points (the caller passes half its chord tolerance: C's pieces are lines or concave, their chords'
 /// largest error lies between those points).
-void refine(const Sweep& rev, const Sweep::Sample& a, const Sweep::Sample& b, double tol, int depth,
+void refine(const Sweep& sweep, const Sweep::Sample& a, const Sweep::Sample& b, double tol, int depth,
             std::vector<Sweep::Sample>& out) {
   const double h = b.theta - a.theta;
-  const Sweep::Sample m = rev.at(a.theta + 0.5 * h);
+  const Sweep::Sample m = sweep.at(a.theta + 0.5 * h);
   bool fine = depth >= kMaxHalvings || std::abs(m.z - on_chord(a, b, m.theta)) <= tol;
   if (fine && depth < kMaxHalvings) {
     for (const double q : {0.25, 0.75}) {
-      const Sweep::Sample s = rev.at(a.theta + q * h);
+      const Sweep::Sample s = sweep.at(a.theta + q * h);
       if (std::abs(s.z - on_chord(a, b, s.theta)) > tol) {
         fine = false;
         break;
@@ -77,8 +77,8 @@ void refine(const Sweep& rev, const Sweep::Sample& a, const Sweep::Sample& b, do
     out.push_back(b);
     return;
   }
-  refine(rev, a, m, tol, depth + 1, out);
-  refine(rev, m, b, tol, depth + 1, out);
+  refine(sweep, a, m, tol, depth + 1, out);
+  refine(sweep, m, b, tol, depth + 1, out);
 }
 
 /// The poses and screw moves of one sweep, the first pose included.
@@ -87,16 +87,16 @@ struct SweepPath {
   std::vector<Move> moves;
 };
 
-SweepPath plan_sweep(const Sweep& rev, double tol) {
+SweepPath plan_sweep(const Sweep& sweep, double tol) {
   // Every feature of C is at least the grown tool's footprint wide (it is a maximum over that footprint), so
   // samples half a footprint radius apart see them all; refine() then resolves them.
-  const double reach = std::min(0.5 * rev.grown->radius_mm / rev.rho, 0.1);
-  const int n0 = std::max(16, static_cast<int>(std::ceil(std::abs(rev.span) / reach)));
-  std::vector<Sweep::Sample> samples{rev.at(rev.theta0)};
+  const double reach = std::min(0.5 * sweep.grown->radius_mm / sweep.rho, 0.1);
+  const int n0 = std::max(16, static_cast<int>(std::ceil(std::abs(sweep.span) / reach)));
+  std::vector<Sweep::Sample> samples{sweep.at(sweep.theta0)};
   for (int k = 1; k <= n0; ++k) {
-    const Sweep::Sample b = rev.at(rev.theta0 + rev.span * k / n0);
+    const Sweep::Sample b = sweep.at(sweep.theta0 + sweep.span * k / n0);
     const Sweep::Sample a = samples.back();
-    refine(rev, a, b, 0.5 * tol, 0, samples);
+    refine(sweep, a, b, 0.5 * tol, 0, samples);
   }
   // Merge pieces of one pitch.
   std::vector<Sweep::Sample> kept{samples.front()};
@@ -114,7 +114,7 @@ SweepPath plan_sweep(const Sweep& rev, double tol) {
   for (std::size_t i = 0; i < kept.size(); ++i) {
     const Sweep::Sample& s = kept[i];
     Pose p;
-    p.center_mm = {rev.rho * std::cos(s.theta), rev.rho * std::sin(s.theta), s.z};
+    p.center_mm = {sweep.rho * std::cos(s.theta), sweep.rho * std::sin(s.theta), s.z};
     p.axis = Eigen::Vector3d::UnitZ();
     if (s.contact) {
       p.contact_mm = s.contact->contact_mm;
@@ -122,7 +122,7 @@ SweepPath plan_sweep(const Sweep& rev, double tol) {
       p.r_mm = s.contact->r_mm;
       p.phi_rad = s.contact->phi_rad;
     } else {
-      p.contact_mm = p.center_mm - rev.corner * p.axis;
+      p.contact_mm = p.center_mm - sweep.corner * p.axis;
       p.flags |= kFlagNoContact;
     }
     out.poses.push_back(p);
@@ -214,8 +214,10 @@ RoughPlan plan_rough(const surface::PartFaces& part, const surface::Stock& stock
     if (!(part.phi_end_rad - part.phi_begin_rad + 2.0 * margin < core::two_pi)) {
       throw core::InvalidInput({problem(
           "tool.radius_mm", tool.radius_mm,
-          "with side_clearance_mm the tool cannot pass beside the wedge's angular sides at its inner radius " +
-              core::format_number(part.r_inner_mm) + " mm: allowed: a tool radius + side clearance well below it")});
+          "with side_clearance_mm the tool cannot pass beside the wedge's sides: allowed: the tool radius + "
+          "side_clearance_mm (" + core::format_number(clear) + " mm) less than the wedge's inner radius " +
+              core::format_number(part.r_inner_mm) + " mm, and the wedge's extent widened by asin((radius + "
+              "side_clearance_mm) / inner radius) either side less than a full turn")});
     }
     plan.arc_begin_rad = part.phi_begin_rad - margin;
     plan.arc_end_rad = part.phi_end_rad + margin;
@@ -225,24 +227,19 @@ RoughPlan plan_rough(const surface::PartFaces& part, const surface::Stock& stock
   // inward-out from layer to layer. A full turn's sweeps are revolutions from theta = 0; a wedge's are its arcs, each
   // from the side the previous one ended on (a zigzag). A ramp takes as many sweeps as keep its descent at most
   // ramp_angle_deg steep along the CL path (at least one), back and forth along a wedge's first arc.
-  struct Job {
-    Sweep rev;
-    int ring = 0;
-    bool ramp = false;
-  };
-  std::vector<Job> jobs;
+  std::vector<Sweep> sweeps;
   const int rings = static_cast<int>(plan.ring_radii_mm.size());
   const double arc = plan.arc_end_rad - plan.arc_begin_rad;
   const double ramp_slope = std::tan(core::deg_to_rad(o.ramp_angle_deg));
   bool at_end = false;  // a wedge's next arc starts at arc_end_rad (else at arc_begin_rad)
-  const auto sweep = [&](double rho, double f0, double f1) {
-    Sweep rev{&part, &grown, rho, corner, 0.0, core::two_pi, f0, f1};
+  const auto next_sweep = [&](double rho, double f0, double f1) {
+    Sweep sweep{&part, &grown, rho, corner, 0.0, core::two_pi, f0, f1};
     if (!part.full_turn) {
-      rev.theta0 = at_end ? plan.arc_end_rad : plan.arc_begin_rad;
-      rev.span = at_end ? -arc : arc;
+      sweep.theta0 = at_end ? plan.arc_end_rad : plan.arc_begin_rad;
+      sweep.span = at_end ? -arc : arc;
       at_end = !at_end;
     }
-    return rev;
+    return sweep;
   };
   double previous = top + o.entry_clearance_mm;
   for (int k = 0; k < layers; ++k) {
@@ -256,17 +253,17 @@ RoughPlan plan_rough(const surface::PartFaces& part, const surface::Stock& stock
         for (int q = 0; q < n; ++q) {
           const double f0 = q == 0 ? previous : previous + (f - previous) * q / n;
           const double f1 = q + 1 == n ? f : previous + (f - previous) * (q + 1) / n;
-          jobs.push_back({sweep(rho, f0, f1), j, true});
+          sweeps.push_back(next_sweep(rho, f0, f1));
         }
       }
-      jobs.push_back({sweep(rho, f, f), j, false});
+      sweeps.push_back(next_sweep(rho, f, f));
     }
     previous = f;
   }
-  std::vector<SweepPath> revs(jobs.size());
-  execution.add_total(jobs.size());
-  core::parallel_for(jobs.size(), execution, [&](std::size_t i) {
-    revs[i] = plan_sweep(jobs[i].rev, o.chord_tolerance_mm);
+  std::vector<SweepPath> paths(sweeps.size());
+  execution.add_total(sweeps.size());
+  core::parallel_for(sweeps.size(), execution, [&](std::size_t i) {
+    paths[i] = plan_sweep(sweeps[i], o.chord_tolerance_mm);
     execution.add_done(1);
   }, 1);
 
@@ -274,8 +271,8 @@ RoughPlan plan_rough(const surface::PartFaces& part, const surface::Stock& stock
   path.ball_radius_mm = tool.radius_mm;
   path.shape = tool.shape;
   path.corner_radius_mm = tool.shape == ToolShape::Bull ? tool.corner_radius_mm : 0.0;
-  for (std::size_t i = 0; i < jobs.size(); ++i) {
-    SweepPath& r = revs[i];
+  for (std::size_t i = 0; i < sweeps.size(); ++i) {
+    SweepPath& r = paths[i];
     // The first sweep starts in the air above the blank (reached at rapid traverse). A sweep that starts where the
     // previous one ended (a ring after its ramp, a ramp on the ring the previous layer ended on, a wedge's arc after
     // the previous pass of its ramp) goes on from there; any other is reached by a straight step from the previous
@@ -291,7 +288,7 @@ RoughPlan plan_rough(const surface::PartFaces& part, const surface::Stock& stock
     PassInfo pass;
     pass.kind = PassKind::Ring;
     pass.first_pose = first == 1 ? path.poses.size() - 1 : path.poses.size();
-    pass.r_mm = jobs[i].rev.rho;
+    pass.r_mm = sweeps[i].rho;
     const int pass_index = static_cast<int>(path.passes.size());
     for (std::size_t q = first; q < r.poses.size(); ++q) {
       Pose p = r.poses[q];

@@ -447,4 +447,58 @@ TEST(RunCommand, RoughingFromTheBlankWithFlatAndBullEndsPostsProgramsThatStayOnT
   fs::remove_all(verified);
 }
 
+TEST(RunCommand, RoughingBothToothEndsFromTheirSectorBlanksPostsAndVerifiesOnTheTarget) {
+  const fs::path out = fresh_dir("run", "rough-tooth");
+  const auto r = run_command(kExe + " run tests/data/rough-tooth.toml --out " + out.string(), kSource);
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const auto report = nlohmann::json::parse(slurp(out / "report.json"));
+  ASSERT_EQ(report["operations"].size(), 2u);
+  for (const auto& op : report["operations"]) {
+    EXPECT_TRUE(op["ok"].get<bool>()) << op.dump();  // planned, checked and posted: every pose within the machine's reach
+    EXPECT_EQ(op["kind"], "rough");
+    EXPECT_GE(op["layers"].get<int>(), 3);
+    EXPECT_GE(op["rings"].get<int>(), 8);
+    // One arc per ring and layer, and each layer's ramp along its first arc on top.
+    EXPECT_GT(op["passes"].get<int>(), op["layers"].get<int>() * op["rings"].get<int>());
+    EXPECT_EQ(op["gouge_events"].get<int>(), 0);
+  }
+  // The tips go down from the blank's top at z = 1 to the last layer's floor, the wedge's sides (its lowest points:
+  // h = 6 mm below the tip at z = 0 for the front end, h U / z_E = 0.3 mm for the rear end) plus the stock to leave,
+  // and no lower; LinuxCNC reads both programs.
+  const fs::path scratch = fresh_dir("run", "rough-tooth-rs274");
+  fs::create_directories(scratch);
+  for (const auto& [name, low] : {std::pair<std::string, double>{"front_rough", -6.0}, {"rear_rough", -0.3}}) {
+    EXPECT_NEAR(lowest_z(slurp(out / (name + ".ngc"))), low + 0.2, 1e-3) << name;
+    const auto rs = run_command("rs274 -t " + (out / "tool.tbl").string() + " -g " + (out / (name + ".ngc")).string() +
+                                " canon.txt", scratch);
+    EXPECT_EQ(rs.exit_code, 0) << name << rs.err;
+    EXPECT_EQ(rs.err.find("rror"), std::string::npos) << name << rs.err;
+  }
+  // helicam verify simulates both from their blanks: nothing below the target beyond the gouge tolerance, no cut
+  // deeper along the axis than a layer, material removed and some motion in the air (the arcs' ends beside the wedge).
+  const fs::path verified = fresh_dir("run", "rough-tooth-verify");
+  const auto v = run_command(kExe + " verify tests/data/rough-tooth.toml --out " + verified.string(), kSource);
+  EXPECT_EQ(v.exit_code, 0) << v.out << v.err;
+  const auto vr = nlohmann::json::parse(slurp(verified / "report.json"));
+  ASSERT_EQ(vr["operations"].size(), 2u);
+  for (const auto& op : vr["operations"]) {
+    EXPECT_TRUE(op["verified"].get<bool>()) << op.dump();
+    EXPECT_TRUE(op["ok"].get<bool>()) << op.dump();
+    EXPECT_LE(op["simulated_max_gouge_mm"].get<double>(), 0.01) << op.dump();
+    EXPECT_GT(op["simulated_max_left_mm"].get<double>(), 0.0) << op.dump();
+    EXPECT_LE(op["simulated_max_axial_engagement_mm"].get<double>(), 0.5 + 0.01) << op.dump();  // stepdown_mm
+    // At least the blank's top 0.8 mm over the wedge's sector of (45^2 - 30^2) / 2 * 9 deg = 88 mm^2 (the rear wedge
+    // is 0.3 mm deep: most of its blank above the tip comes off).
+    EXPECT_GT(op["simulated_removed_mm3"].get<double>(), 0.8 * 88.0) << op.dump();
+    EXPECT_GT(op["simulated_air_cut_fraction"].get<double>(), 0.0);
+    EXPECT_LT(op["simulated_air_cut_fraction"].get<double>(), 1.0);
+    const auto dev = nlohmann::json::parse(slurp(verified / (op["name"].get<std::string>() + ".deviation.json")));
+    EXPECT_GE(dev["min_mm"].get<double>(), -0.01);
+    EXPECT_GT(dev["cells"].get<double>(), 1e4);
+  }
+  fs::remove_all(out);
+  fs::remove_all(scratch);
+  fs::remove_all(verified);
+}
+
 }  // namespace

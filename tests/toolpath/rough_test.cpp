@@ -50,9 +50,10 @@ Planned rough_cam(const Tool& tool, double blank_above_mm = 1.0) {
 
 Planned rough_tooth(surface::ToothEnd end, const Tool& tool) {
   Planned p;
-  p.part = surface::tooth_end_faces(helicam::test::d2(), end);  // a wedge 0.3 mm deep over 9 deg
+  // D2's wedges span 9 deg: the front end falls h = 6 mm from its tip to its sides, the rear end h U / z_E = 0.3 mm.
+  p.part = surface::tooth_end_faces(helicam::test::d2(), end);
   p.tool = tool;
-  p.options.stepdown_mm = 0.3;
+  p.options.stepdown_mm = end == surface::ToothEnd::Front ? 1.0 : 0.3;
   p.options.stock_to_leave_mm = 0.2;
   p.options.chord_tolerance_mm = 2e-3;
   p.stock = blank_over(p.part, 1.0);

@@ -134,7 +134,10 @@ TEST(RoughSimulation, ARoughedToothEndIsNowhereBelowTheTargetAndCutToItUpToItsSi
     HeightField rough = make_blank(tooth, blank, o);
     const CutStats stats = cut(rough, tool, positions_along(plan.path, 0.02), o);
     const double layer = plan.layer_tip_z_mm.front() - plan.layer_tip_z_mm[1];
-    EXPECT_LE(stats.max_axial_engagement_mm, layer + 1e-6);  // no cut deeper than a layer, ramps included
+    // No cut deeper than a layer, ramps included; plus what a screw piece may leave above its exact curve where a
+    // pass goes from its floor onto the target (a chord over the kink, within the chord tolerance), which the next
+    // layer takes with it.
+    EXPECT_LE(stats.max_axial_engagement_mm, layer + ro.chord_tolerance_mm);
     EXPECT_GT(stats.max_axial_engagement_mm, 0.5 * layer);
 
     // Nowhere below the target; the flat bottom leaves at most the cusp between rings on the wedge's flanks (slope
@@ -148,8 +151,9 @@ TEST(RoughSimulation, ARoughedToothEndIsNowhereBelowTheTargetAndCutToItUpToItsSi
     const double Rg = tool.radius_mm + ro.stock_to_leave_mm, w = 0.5 * plan.stepover_mm;
     const double cusp = q * (Rg - std::sqrt(Rg * Rg - w * w));
     EXPECT_LE(target.max_mm, cusp + 0.01) << "at " << target.max_xy.transpose();
-    RecordProperty(std::string(end == surface::ToothEnd::Front ? "front" : "rear") + "_max_left_um",
-                   std::to_string(target.max_mm * 1e3));
+    const std::string name = end == surface::ToothEnd::Front ? "front" : "rear";
+    RecordProperty(name + "_max_left_um", std::to_string(target.max_mm * 1e3));
+    RecordProperty(name + "_cusp_bound_um", std::to_string(cusp * 1e3));
   }
 }
 

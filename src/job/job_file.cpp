@@ -312,9 +312,10 @@ void read_rough_keys(TableReader& t, const toml::table& table, Operation& op) {
   r.entry_clearance_mm = t.number_in("entry_clearance_mm", "the first ramp's height above the blank",
                                      toolpath::kMinTolerance_mm, kMaxTravel_mm, "mm")
                              .value_or(r.entry_clearance_mm);
-  r.ramp_angle_deg = t.number_in("ramp_angle_deg", "the steepest descent of a layer's ramp", kMinRampAngle_deg,
-                                 kMaxRampAngle_deg, "deg")
-                         .value_or(r.ramp_angle_deg);
+  if (const auto v = t.number_in("ramp_angle_deg", "the steepest descent of a layer's ramp", kMinRampAngle_deg,
+                                 kMaxRampAngle_deg, "deg")) {
+    r.ramp_angle_rad = core::deg_to_rad(*v);
+  }
   r.side_clearance_mm = t.number_in("side_clearance_mm", "how far beyond a tooth end's sides its arcs take the tool",
                                     toolpath::kMinTolerance_mm, kMaxTravel_mm, "mm")
                             .value_or(r.side_clearance_mm);

@@ -165,8 +165,8 @@ std::vector<core::Diagnostic> validate(const RoughOptions& o) {
   if (!finite(o.entry_clearance_mm) || !(o.entry_clearance_mm > 0.0)) {
     out.push_back(problem("entry_clearance_mm", o.entry_clearance_mm, "must be > 0 mm"));
   }
-  if (!finite(o.ramp_angle_deg) || !(o.ramp_angle_deg > 0.0 && o.ramp_angle_deg < 90.0)) {
-    out.push_back(problem("ramp_angle_deg", o.ramp_angle_deg, "must be in (0, 90) deg"));
+  if (!finite(o.ramp_angle_rad) || !(o.ramp_angle_rad > 0.0 && o.ramp_angle_rad < 0.5 * core::pi)) {
+    out.push_back(problem("ramp_angle_rad", o.ramp_angle_rad, "must be in (0, pi/2) rad"));
   }
   if (!finite(o.side_clearance_mm) || !(o.side_clearance_mm > 0.0)) {
     out.push_back(problem("side_clearance_mm", o.side_clearance_mm, "must be > 0 mm"));
@@ -226,11 +226,11 @@ RoughPlan plan_rough(const surface::PartFaces& part, const surface::Stock& stock
   // Every sweep in cutting order: per layer a ramp on its first ring, then each ring; rings alternate outward-in and
   // inward-out from layer to layer. A full turn's sweeps are revolutions from theta = 0; a wedge's are its arcs, each
   // from the side the previous one ended on (a zigzag). A ramp takes as many sweeps as keep its descent at most
-  // ramp_angle_deg steep along the CL path (at least one), back and forth along a wedge's first arc.
+  // ramp_angle_rad steep along the CL path (at least one), back and forth along a wedge's first arc.
   std::vector<Sweep> sweeps;
   const int rings = static_cast<int>(plan.ring_radii_mm.size());
   const double arc = plan.arc_end_rad - plan.arc_begin_rad;
-  const double ramp_slope = std::tan(core::deg_to_rad(o.ramp_angle_deg));
+  const double ramp_slope = std::tan(o.ramp_angle_rad);
   bool at_end = false;  // a wedge's next arc starts at arc_end_rad (else at arc_begin_rad)
   const auto next_sweep = [&](double rho, double f0, double f1) {
     Sweep sweep{&part, &grown, rho, corner, 0.0, core::two_pi, f0, f1};

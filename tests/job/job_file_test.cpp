@@ -371,11 +371,11 @@ TEST(JobFile, AToothEndIsRoughedFromItsSectorBlankWithItsRampAndSideClearance) {
                             "j.toml");
   ASSERT_EQ(job.operations.size(), 1u);
   EXPECT_EQ(job.operations[0].part, surface::PartKind::ToothRearEnd);
-  EXPECT_EQ(job.operations[0].rough.ramp_angle_deg, 5.0);
+  EXPECT_DOUBLE_EQ(job.operations[0].rough.ramp_angle_rad, core::deg_to_rad(5.0));
   EXPECT_EQ(job.operations[0].rough.side_clearance_mm, 1.5);
   ASSERT_NE(job.stock_of(surface::PartKind::ToothRearEnd), nullptr);
   const Job defaults = parse_job(tool_job("shape = \"flat\"\n") + op + blank, "j.toml");
-  EXPECT_EQ(defaults.operations[0].rough.ramp_angle_deg, toolpath::RoughOptions{}.ramp_angle_deg);
+  EXPECT_EQ(defaults.operations[0].rough.ramp_angle_rad, toolpath::RoughOptions{}.ramp_angle_rad);
   EXPECT_EQ(defaults.operations[0].rough.side_clearance_mm, toolpath::RoughOptions{}.side_clearance_mm);
   // Out of range: the file, line, key, value and what is allowed; the roughing still needs its tooth end's blank.
   struct Case {

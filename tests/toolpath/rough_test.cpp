@@ -245,7 +245,7 @@ TEST(Rough, AToothEndIsEnteredByBoundedRampsAndStepsOnlyBesideItsSides) {
     const Tool flat = end_mill(ToolShape::Flat, 2.0);
     const Planned p = rough_tooth(end, flat);
     const Toolpath& path = p.plan.path;
-    const double slope = std::tan(core::deg_to_rad(p.options.ramp_angle_deg));
+    const double slope = std::tan(p.options.ramp_angle_rad);
     std::size_t steps = 0, ramps = 0;
     for (std::size_t i = 0; i < path.moves.size(); ++i) {
       const Pose& a = path.poses[i];
@@ -306,8 +306,8 @@ TEST(Rough, BadOptionsPartsAndBlanksAreRefusedWithTheirKeys) {
   bad.corner_radius_mm = 0.5;
   EXPECT_EQ(key_of(cam, stock, bad, RoughOptions{}), "tool.corner_radius_mm");
   o = RoughOptions{};
-  o.ramp_angle_deg = 90.0;
-  EXPECT_EQ(key_of(cam, stock, flat, o), "rough.ramp_angle_deg");
+  o.ramp_angle_rad = 0.5 * core::pi;
+  EXPECT_EQ(key_of(cam, stock, flat, o), "rough.ramp_angle_rad");
   o = RoughOptions{};
   o.side_clearance_mm = 0.0;
   EXPECT_EQ(key_of(cam, stock, flat, o), "rough.side_clearance_mm");

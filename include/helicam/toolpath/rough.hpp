@@ -17,7 +17,7 @@
 /// Rings run from the face's outer radius to its inner radius on the first layer and back on the next, spaced
 /// evenly at most the stepover apart; the part's rings and layers are joined without leaving the material: each
 /// layer is entered by a helical ramp along its first ring from the previous floor (the first from entry_clearance
-/// above the blank), one revolution (more if one would descend steeper than ramp_angle_deg), and the step to the
+/// above the blank), one revolution (more if one would descend steeper than ramp_angle_rad), and the step to the
 /// next ring is a straight move at the same angle. One rapid reaches the first ramp above the blank and one retract
 /// leaves the last ring along the axis, where every layer has been cut.
 ///
@@ -26,7 +26,7 @@
 /// stands side_clearance_mm beyond the wedge's sides (sin m = (R + side_clearance) / the part's inner radius), and
 /// the arcs zigzag: each starts where the previous one ended, the step to the next ring a straight move beyond the
 /// side, outside the blank. A layer's ramp goes back and forth along its first arc, as many passes as keep it at
-/// most ramp_angle_deg steep, and its floor pass runs back over that arc; the retract leaves beyond a side.
+/// most ramp_angle_rad steep, and its floor pass runs back over that arc; the retract leaves beyond a side.
 ///
 /// C is a piecewise screw (helices where the target's flank decides, circles on a floor, other curves where the end
 /// rides over a crest line): each sweep (revolution or arc) is split into screw moves, halving every piece until
@@ -53,7 +53,7 @@ struct RoughOptions {
   double stock_to_leave_mm = 0.2;     ///< the target is the design offset by this [mm], >= 0
   double chord_tolerance_mm = 1e-3;   ///< largest height error of a screw piece against the exact CL curve [mm], > 0
   double entry_clearance_mm = 1.0;    ///< the first ramp starts with the tip this far above the blank [mm], > 0
-  double ramp_angle_deg = 3.0;        ///< steepest descent of a layer's ramp along the CL path [deg], in (0, 90)
+  double ramp_angle_rad = 3.0 * core::degree;  ///< steepest descent of a layer's ramp along the CL path [rad], in (0, pi/2)
   double side_clearance_mm = 0.5;     ///< a wedge's arcs end with the tool this far beyond its sides [mm], > 0
 };
 

@@ -71,7 +71,7 @@ enum class PassKind : std::uint8_t {
   Helix,   ///< contact at constant r (screw moves)
   Radial,  ///< contact at constant phi along a ruling
   Pencil,  ///< the ball in a root touching both flanks
-  Ring,    ///< roughing: the CL point at constant radius once round the face, on a layer or riding the target
+  Ring,    ///< roughing: the CL point at constant radius once round the face (or over a wedge's arc), on a layer or riding the target
 };
 
 /// One pass: a run of consecutive poses that cut.

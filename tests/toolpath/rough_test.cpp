@@ -281,6 +281,41 @@ TEST(Rough, AToothEndIsEnteredByBoundedRampsAndStepsOnlyBesideItsSides) {
   }
 }
 
+TEST(Rough, ARampSteeperThanItsAngleInOneRevolutionTakesMore) {
+  Planned p;
+  p.part = test::cam(helicam::test::d2());
+  p.tool = end_mill(ToolShape::Flat, 2.0);
+  p.options.stepdown_mm = 2.5;
+  p.options.chord_tolerance_mm = 2e-3;
+  p.options.ramp_angle_rad = 0.2 * core::degree;  // 2.5 mm over a turn at r 30 .. 45 mm is 0.5 .. 0.8 deg
+  p.stock = blank_over(p.part, 1.0);
+  p.plan = plan_rough(p.part, p.stock, p.tool, p.options);
+  ASSERT_EQ(p.plan.ramp_passes.size(), p.plan.layer_tip_z_mm.size());
+  for (const int n : p.plan.ramp_passes) EXPECT_GE(n, 3);
+  const double slope = std::tan(p.options.ramp_angle_rad);
+  std::size_t ramps = 0;
+  for (std::size_t i = 0; i < p.plan.path.moves.size(); ++i) {
+    const Pose& a = p.plan.path.poses[i];
+    const Pose& b = p.plan.path.poses[i + 1];
+    const auto* screw = std::get_if<ScrewMove>(&p.plan.path.moves[i]);
+    if (!screw || !(a.flags & kFlagNoContact) || !(b.flags & kFlagNoContact) || !(b.center_mm.z() < a.center_mm.z())) {
+      continue;
+    }
+    ++ramps;  // descending on its floor: no steeper than the ramp angle
+    EXPECT_LE(std::abs(screw->pitch_mm_per_rad), std::hypot(a.center_mm.x(), a.center_mm.y()) * slope + 1e-12) << i;
+  }
+  EXPECT_GT(ramps, p.plan.layer_tip_z_mm.size());
+  Ridden seen;
+  check_rides_floor_or_target(p, seen);
+  // The turns of a ramp join up: the only straight moves are the steps between rings and the retract.
+  const auto linear = std::count_if(p.plan.path.moves.begin(), p.plan.path.moves.end(),
+                                    [](const Move& m) { return std::holds_alternative<LinearMove>(m); });
+  EXPECT_EQ(static_cast<std::size_t>(linear), p.plan.layer_tip_z_mm.size() * (p.plan.ring_radii_mm.size() - 1) + 1);
+  EXPECT_EQ(p.plan.path.passes.size(),
+            std::accumulate(p.plan.ramp_passes.begin(), p.plan.ramp_passes.end(), std::size_t{0}) +
+                p.plan.layer_tip_z_mm.size() * p.plan.ring_radii_mm.size());
+}
+
 TEST(Rough, BadOptionsPartsAndBlanksAreRefusedWithTheirKeys) {
   const surface::PartFaces cam = test::cam(helicam::test::d2());
   const Tool flat = end_mill(ToolShape::Flat, 2.0);

@@ -41,13 +41,16 @@ std::string summary_table(const job::Job& job, const std::string& out_dir, const
   if (any_rough) {
     out += fmt::format("  simulated roughing and semi-finishing, against the target (the design + the stock to leave):\n"
                        "  {:<16} {:>12} {:>12} "
-                       "{:>12} {:>14} {:>9} {:>13} {:>8}\n",
-                       "operation", "below", "most left", "mean left", "removed", "air cut", "depth of cut", "time");
+                       "{:>12} {:>14} {:>9} {:>13} {:>13} {:>10} {:>9} {:>8}\n",
+                       "operation", "below", "most left", "mean left", "removed", "air cut", "depth of cut",
+                       "width of cut", "plunge", "steepest", "time");
     for (const job::OperationSummary& s : result.operations) {
       if (!s.verified || s.kind == "finish") continue;
-      out += fmt::format("  {:<16} {:>9.3f} um {:>9.4f} mm {:>9.4f} mm {:>10.0f} mm3 {:>8.1f}% {:>10.3f} mm {:>6.1f} s\n",
+      out += fmt::format("  {:<16} {:>9.3f} um {:>9.4f} mm {:>9.4f} mm {:>10.0f} mm3 {:>8.1f}% {:>10.3f} mm {:>10.3f} mm "
+                         "{:>7.3f} mm {:>5.1f} deg {:>6.1f} s\n",
                          s.name, 1e3 * s.sim_max_gouge_mm, s.sim_max_left_mm, s.sim_mean_left_mm, s.sim_removed_mm3,
-                         100.0 * s.sim_air_cut_fraction, s.sim_max_axial_engagement_mm, s.sim_seconds);
+                         100.0 * s.sim_air_cut_fraction, s.sim_max_axial_engagement_mm, s.sim_max_radial_engagement_mm,
+                         s.sim_max_plunge_mm, s.sim_steepest_descent_deg, s.sim_seconds);
     }
   }
   if (any) {

@@ -39,8 +39,9 @@ const std::vector<std::string> kFinishKeys = {"strategy", "ordering", "flanks", 
     "r_max_mm", "axis", "lead_deg", "tilt_deg", "max_axis_step_deg", "rapids", "clearance_mm", "retract_mm",
     "lead_radius_mm", "on_gouge", "verify_allowance_mm"};
 const std::vector<std::string> kRoughKeys = {"stepdown_mm", "stepover_mm", "stepover_fraction", "stock_to_leave_mm",
-                                             "entry_clearance_mm", "ramp_angle_deg", "side_clearance_mm"};
+                                             "entry_clearance_mm", "max_plunge_mm", "ramp_angle_deg", "side_clearance_mm"};
 const std::vector<std::string> kOperationKeys = {"name", "kind", "part", "tool", "stepdown_mm", "stepover_mm",
+    "max_plunge_mm",
     "stepover_fraction", "stock_to_leave_mm", "entry_clearance_mm", "ramp_angle_deg", "side_clearance_mm", "strategy", "ordering", "flanks", "scallop_mm", "chord_tolerance_mm",
     "pencil_passes", "r_min_mm", "r_max_mm", "axis", "lead_deg", "tilt_deg", "max_axis_step_deg",
     "rapids", "clearance_mm", "retract_mm", "lead_radius_mm", "feed_mm_per_min",
@@ -320,6 +321,9 @@ void read_rough_keys(TableReader& t, const toml::table& table, Operation& op) {
                                     toolpath::kMinTolerance_mm, kMaxTravel_mm, "mm")
                             .value_or(r.side_clearance_mm);
   op.check.stock_to_leave_mm = r.stock_to_leave_mm;
+  op.max_plunge_mm = t.number_in("max_plunge_mm", "the deepest plunge into material the simulation allows", 0.0,
+                                 kMaxStockAllowance_mm, "mm")
+                         .value_or(op.max_plunge_mm);
 }
 
 /// The operation's machine: a shipped name, or a .toml file relative to the job file. `index`: the operation's

@@ -153,6 +153,9 @@ json summary_json(const OperationSummary& s, const fs::path& staged) {
           {"simulated_removed_mm3", to_target ? simulated(s.sim_removed_mm3) : json()},
           {"simulated_air_cut_fraction", to_target ? simulated(s.sim_air_cut_fraction) : json()},
           {"simulated_max_axial_engagement_mm", to_target ? simulated(s.sim_max_axial_engagement_mm) : json()},
+          {"simulated_max_radial_engagement_mm", to_target ? simulated(s.sim_max_radial_engagement_mm) : json()},
+          {"simulated_max_plunge_mm", to_target ? simulated(s.sim_max_plunge_mm) : json()},
+          {"simulated_steepest_descent_deg", to_target ? simulated(s.sim_steepest_descent_deg) : json()},
           {"simulated_material_from", s.verified ? json(s.material_from) : json()},
           {"simulated_rapid_hits", simulated(s.sim_rapid_hits)},
           {"simulated_most_left_xy_mm", s.verified ? json::array({s.sim_most_left_x_mm, s.sim_most_left_y_mm}) : json()},
@@ -370,6 +373,9 @@ void simulate_to_target(const Operation& op, const toolpath::Tool& tool, const s
   s.sim_removed_mm3 = before_mm3 - volume();
   s.sim_air_cut_fraction = n_positions ? 1.0 - static_cast<double>(cut.cutting_positions) / static_cast<double>(n_positions) : 0.0;
   s.sim_max_axial_engagement_mm = cut.max_axial_engagement_mm;
+  s.sim_max_radial_engagement_mm = cut.max_radial_engagement_mm;
+  s.sim_max_plunge_mm = cut.max_plunge_mm;
+  s.sim_steepest_descent_deg = core::rad_to_deg(cut.steepest_descent_rad);
   const verify::TargetDeviation d = verify::deviation_from_target(field, part, op.check.stock_to_leave_mm, &before, execution);
   s.verified = true;
   s.sim_max_gouge_mm = std::max(0.0, -d.min_mm);
@@ -379,12 +385,18 @@ void simulate_to_target(const Operation& op, const toolpath::Tool& tool, const s
   s.sim_mean_left_mm = d.mean_mm;
   s.sim_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const json rapids = rapid_hits_json(program_cut, material, s);
+  const bool plunges = op.kind == OperationKind::Rough && s.sim_max_plunge_mm > op.max_plunge_mm;
   if (s.ok && s.sim_max_gouge_mm > op.check.gouge_tolerance_mm) {
     s.ok = false;
     s.error = fmt::format("simulated cut {:.3f} um below the target (the design + {} mm) at ({:.3f}, {:.3f}) mm exceeds "
                           "the gouge tolerance {:.3f} um",
                           1e3 * s.sim_max_gouge_mm, op.check.stock_to_leave_mm, d.min_xy.x(), d.min_xy.y(),
                           1e3 * op.check.gouge_tolerance_mm);
+  } else if (s.ok && plunges) {
+    s.ok = false;
+    s.error = fmt::format("simulated plunge {:.3f} mm straight down (within 5 deg of the axis) into material exceeds "
+                          "max_plunge_mm = {} mm",
+                          s.sim_max_plunge_mm, op.max_plunge_mm);
   }
   const json report = {{"relative_to", "target: the design offset by stock_to_leave_mm"},
                        {"material_from", material.from},
@@ -404,6 +416,9 @@ void simulate_to_target(const Operation& op, const toolpath::Tool& tool, const s
                        {"cutting_positions", cut.cutting_positions},
                        {"air_cut_fraction", s.sim_air_cut_fraction},
                        {"max_axial_engagement_mm", s.sim_max_axial_engagement_mm},
+                       {"max_radial_engagement_mm", s.sim_max_radial_engagement_mm},
+                       {"max_plunge_mm", s.sim_max_plunge_mm},
+                       {"steepest_descent_deg", s.sim_steepest_descent_deg},
                        {"rapids_checked_in_order", program_cut.rapids_checked_in_order},
                        {"rapid_hits", rapids}};
   write_deviation(op, report, field, d.deviation_mm, op.check.stock_to_leave_mm, s, staging, sheet);

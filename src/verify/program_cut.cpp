@@ -15,6 +15,9 @@ void add(CutStats& total, const CutStats& part) {
   total.other_positions += part.other_positions;
   total.cutting_positions += part.cutting_positions;
   total.max_axial_engagement_mm = std::max(total.max_axial_engagement_mm, part.max_axial_engagement_mm);
+  total.max_radial_engagement_mm = std::max(total.max_radial_engagement_mm, part.max_radial_engagement_mm);
+  total.max_plunge_mm = std::max(total.max_plunge_mm, part.max_plunge_mm);
+  total.steepest_descent_rad = std::max(total.steepest_descent_rad, part.steepest_descent_rad);
 }
 
 /// The deepest penetration of one rapid, or nothing when it stays within `allowed_mm`.

@@ -274,9 +274,21 @@ constexpr std::size_t kPositionsPerPoll = 256;
 
 namespace {
 
-/// What cut_cells saw of each position: the deepest material it removed (or, probing, would remove) at one cell [mm];
-/// 0 in the air.
-using Engagement = std::vector<float>;
+/// What cut_cells saw of each position: the deepest material it removed (or, probing, would remove) at one cell [mm],
+/// 0 in the air, and how far the cells it cut lie either side of its motion (across the step from the position
+/// before it, in the face plane: the lowest and the highest offset) [mm].
+struct Engagement {
+  std::vector<float> depth_mm;
+  std::vector<float> across_min_mm, across_max_mm;
+  void assign(std::size_t n) {
+    depth_mm.assign(n, 0.0f);
+    across_min_mm.assign(n, std::numeric_limits<float>::infinity());
+    across_max_mm.assign(n, -std::numeric_limits<float>::infinity());
+  }
+};
+
+/// Material removed from a cell by less than this does not count as the cell being cut for the width of cut [mm].
+constexpr double kEngagedBy_mm = 1e-6;
 
 /// Whether cut_cells cuts the stock or only measures how deep each position would cut into it as it stands.
 enum class CutMode { Cut, Probe };
@@ -327,7 +339,7 @@ void cut_cells(HeightField& f, const toolpath::Tool& tool, std::span<const ToolP
   const int bands = std::max(1, std::min(core::resolve_threads(execution.threads), rows));
   execution.add_total(static_cast<std::uint64_t>(bands) * positions.size());
   std::vector<Engagement> per_band(engagement ? static_cast<std::size_t>(bands) : 0);
-  for (Engagement& e : per_band) e.assign(positions.size(), 0.0f);
+  for (Engagement& e : per_band) e.assign(positions.size());
   core::parallel_for(static_cast<std::size_t>(bands), bands, [&](std::size_t band) {
     Engagement* seen = engagement ? &per_band[band] : nullptr;
     const int ty0 = cell_ty0 + static_cast<int>(band) * rows / bands;
@@ -338,6 +350,20 @@ void cut_cells(HeightField& f, const toolpath::Tool& tool, std::span<const ToolP
     for (std::size_t index = 0; index < positions.size(); ++index) {
       const ToolPosition& pos = positions[index];
       double removed = 0.0;  // the deepest removal of this position in the band
+      // The unit normal to the step from the position before, in the face plane (0: no sideways motion), and the
+      // offsets along it of the cells this position cuts.
+      Eigen::Vector2d across = Eigen::Vector2d::Zero();
+      if (seen && index > 0) {
+        const Eigen::Vector2d d = (pos.center_mm - positions[index - 1].center_mm).head<2>();
+        if (d.norm() > 0.0) across = Eigen::Vector2d(-d.y(), d.x()).normalized();
+      }
+      double across_lo = std::numeric_limits<double>::infinity(), across_hi = -across_lo;
+      const auto engaged = [&](double x, double y, double cut_mm) {
+        if (!(cut_mm > kEngagedBy_mm)) return;
+        const double offset = across.x() * (x - pos.center_mm.x()) + across.y() * (y - pos.center_mm.y());
+        across_lo = std::min(across_lo, offset);
+        across_hi = std::max(across_hi, offset);
+      };
       if (++counted % kPositionsPerPoll == 0) {  // a few milliseconds of work
         execution.check_stop();
         execution.add_done(kPositionsPerPoll);
@@ -405,6 +431,7 @@ void cut_cells(HeightField& f, const toolpath::Tool& tool, std::span<const ToolP
                   const double bottom = pos.center_mm.z() - end_below(e2);
                   if (bottom < row[ix]) {  // false for NaN: cells outside the face
                     removed = std::max(removed, row[ix] - bottom);
+                    if (seen) engaged(x, f.y_of(iy), row[ix] - bottom);
                     if (!probe) row[ix] = bottom;
                   }
                 }
@@ -434,6 +461,7 @@ void cut_cells(HeightField& f, const toolpath::Tool& tool, std::span<const ToolP
                 if (p->z_low < z && !misses(*p, x, y)) z = std::min(z, lowest_on_piece(*p, x, y));
               }
               removed = std::max(removed, before - z);
+              if (seen) engaged(x, y, before - z);
               if (!probe) cell = z;
               new_max = std::max(new_max, z);
             }
@@ -441,13 +469,52 @@ void cut_cells(HeightField& f, const toolpath::Tool& tool, std::span<const ToolP
           if (!probe) tmax = new_max;
         }
       }
-      if (seen) (*seen)[index] = static_cast<float>(removed);
+      if (seen) {
+        seen->depth_mm[index] = static_cast<float>(removed);
+        seen->across_min_mm[index] = static_cast<float>(across_lo);
+        seen->across_max_mm[index] = static_cast<float>(across_hi);
+      }
     }
   }, 1);  // one band per chunk: with the default chunk every band would run on one thread
   if (engagement) {
-    engagement->assign(positions.size(), 0.0f);
+    engagement->assign(positions.size());
     for (const Engagement& e : per_band) {
-      for (std::size_t i = 0; i < positions.size(); ++i) (*engagement)[i] = std::max((*engagement)[i], e[i]);
+      for (std::size_t i = 0; i < positions.size(); ++i) {
+        engagement->depth_mm[i] = std::max(engagement->depth_mm[i], e.depth_mm[i]);
+        engagement->across_min_mm[i] = std::min(engagement->across_min_mm[i], e.across_min_mm[i]);
+        engagement->across_max_mm[i] = std::max(engagement->across_max_mm[i], e.across_max_mm[i]);
+      }
+    }
+  }
+}
+
+/// A step that descends within this angle of the tool axis is a straight plunge [rad]: 5°.
+constexpr double kPlungeCone_rad = 5.0 * core::pi / 180.0;
+
+/// The engagement figures of positions cut in order: which cut, the deepest cut at one spot (axial), the widest
+/// (radial: the width across its step of the cells a sideways step cut, a cell's width added for the cells' own
+/// extent), the deepest straight plunge (a run of cutting steps that descend within kPlungeCone_rad of the axis, the
+/// descent summed), and the steepest descent of a cutting step.
+void add_engagement(CutStats& stats, std::span<const ToolPosition> positions, const Engagement& seen, double cell_mm) {
+  double plunge = 0.0;
+  for (std::size_t i = 0; i < positions.size(); ++i) {
+    const double depth = seen.depth_mm[i];
+    if (depth > 0.0) ++stats.cutting_positions;
+    stats.max_axial_engagement_mm = std::max(stats.max_axial_engagement_mm, depth);
+    if (i == 0) continue;
+    const Eigen::Vector3d step = positions[i].center_mm - positions[i - 1].center_mm;
+    const double sideways = std::hypot(step.x(), step.y());
+    const bool steep = -step.z() > sideways;
+    const bool straight_down = -step.z() > 0.0 && sideways <= -step.z() * std::tan(kPlungeCone_rad);
+    plunge = straight_down && depth > 0.0 ? plunge - step.z() : 0.0;
+    stats.max_plunge_mm = std::max(stats.max_plunge_mm, plunge);
+    if (depth > 0.0 && -step.z() > 0.0) {
+      stats.steepest_descent_rad = std::max(stats.steepest_descent_rad, std::atan2(-step.z(), sideways));
+    }
+    if (!steep && sideways > 0.0 && seen.across_max_mm[i] >= seen.across_min_mm[i]) {
+      stats.max_radial_engagement_mm = std::max(
+          stats.max_radial_engagement_mm,
+          static_cast<double>(seen.across_max_mm[i]) - static_cast<double>(seen.across_min_mm[i]) + cell_mm);
     }
   }
 }
@@ -481,12 +548,13 @@ void check_cutter(const toolpath::Tool& tool, std::span<const ToolPosition> posi
 std::vector<float> penetration(const HeightField& stock, const toolpath::Tool& tool,
                                std::span<const ToolPosition> positions, const core::Execution& execution) {
   check_cutter(tool, positions);
-  Engagement depth(positions.size(), 0.0f);
-  if (stock.nx <= 0 || stock.ny <= 0 || positions.empty()) return depth;
+  Engagement seen;
+  seen.assign(positions.size());
+  if (stock.nx <= 0 || stock.ny <= 0 || positions.empty()) return seen.depth_mm;
   // Probing writes nothing: the stock is read only.
-  cut_cells(const_cast<HeightField&>(stock), tool, positions, {0, stock.nx, 0, stock.ny}, execution, &depth,
+  cut_cells(const_cast<HeightField&>(stock), tool, positions, {0, stock.nx, 0, stock.ny}, execution, &seen,
             CutMode::Probe);
-  return depth;
+  return seen.depth_mm;
 }
 
 CutStats cut(HeightField& f, const toolpath::Tool& tool, std::vector<ToolPosition> positions,
@@ -500,8 +568,7 @@ CutStats cut(HeightField& f, const toolpath::Tool& tool, std::vector<ToolPositio
   if (o.measure_engagement) {
     Engagement seen;
     cut_cells(f, tool, positions, all, execution, &seen);
-    stats.cutting_positions = static_cast<std::size_t>(std::count_if(seen.begin(), seen.end(), [](float d) { return d > 0.0f; }));
-    for (const float d : seen) stats.max_axial_engagement_mm = std::max(stats.max_axial_engagement_mm, static_cast<double>(d));
+    add_engagement(stats, positions, seen, f.cell_mm);
     return stats;
   }
   int g = o.use_symmetry ? detail::rotation_order(f, kSymmetryTolerance_mm) : 1;

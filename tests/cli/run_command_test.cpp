@@ -461,6 +461,12 @@ TEST(RunCommand, AProcessFromTheBlankIsSimulatedOnOneMaterialModelAndARapidIntoI
     EXPECT_EQ(ops[i]["simulated_material_from"], from[i]);
     EXPECT_EQ(ops[i]["simulated_rapid_hits"], 0);
   }
+  // The roughing's engagement: no straight plunge (it ramps), a full slot of the diameter where a layer begins (to
+  // the 0.1 mm grid), no cut deeper than its 2.23 mm layers.
+  EXPECT_EQ(ops[0]["simulated_max_plunge_mm"], 0.0);
+  EXPECT_NEAR(ops[0]["simulated_max_radial_engagement_mm"].get<double>(), 4.0, 0.11);
+  EXPECT_LE(ops[0]["simulated_max_axial_engagement_mm"].get<double>(), 6.7 / 3.0 + 0.01);
+  EXPECT_LT(ops[0]["simulated_steepest_descent_deg"].get<double>(), 85.0);
   const auto& semi = ops[1];
   EXPECT_EQ(semi["kind"], "semi_finish");
   EXPECT_EQ(semi["stock_to_leave_mm"], 0.05);

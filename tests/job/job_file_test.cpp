@@ -343,7 +343,7 @@ std::string rough_job(const std::string& tool_keys, const std::string& keys, boo
 TEST(JobFile, RoughingOperationsTakeAnyEndAndTheirOwnKeys) {
   const Job job = parse_job(rough_job("shape = \"flat\"\n", "stepdown_mm = 1.5\nstepover_mm = 2\n"
                                                               "stock_to_leave_mm = 0.3\nentry_clearance_mm = 2\n"
-                                                              "chord_tolerance_mm = 0.002\n"),
+                                                              "chord_tolerance_mm = 0.002\nmax_plunge_mm = 0.3\n"),
                             "j.toml");
   ASSERT_EQ(job.operations.size(), 1u);
   const Operation& op = job.operations[0];
@@ -354,6 +354,7 @@ TEST(JobFile, RoughingOperationsTakeAnyEndAndTheirOwnKeys) {
   EXPECT_EQ(op.rough.entry_clearance_mm, 2.0);
   EXPECT_EQ(op.rough.chord_tolerance_mm, 0.002);
   EXPECT_EQ(op.check.stock_to_leave_mm, 0.3);  // checked against the target
+  EXPECT_EQ(op.max_plunge_mm, 0.3);
   EXPECT_EQ(op.check.gouge_tolerance_mm, kDefaultRoughGougeTolerance_mm);
   EXPECT_EQ(op.machine.name, "linuxcnc-xyzc");  // the tool along the part axis: the 4-axis machine
   EXPECT_EQ(op.simulation.cell_mm, kDefaultRoughCell_mm);
@@ -440,6 +441,8 @@ TEST(JobFile, RoughingAndFinishingKeysAreRefusedOnTheOtherKindAndARoughingNeedsI
       {rough_job("", "stepdown_mm = 0\n"), "operation[0].stepdown_mm", "from 1e-06 to 10000 mm"},
       {rough_job("", "stepover_fraction = 1.5\n"), "operation[0].stepover_fraction", "from 1e-06 to 1 "},
       {rough_job("", "stock_to_leave_mm = -1\n"), "operation[0].stock_to_leave_mm", "from 0 to 100 mm"},
+      {rough_job("", "max_plunge_mm = -1\n"), "operation[0].max_plunge_mm", "from 0 to 100 mm"},
+      {semi_job("", "max_plunge_mm = 1\n"), "operation[0].max_plunge_mm", "applies only with kind = \"rough\""},
       {tool_job("") + "[[operation]]\nname = \"r\"\nkind = \"semi\"\npart = \"wave_generator\"\ntool = \"t\"\n",
        "operation[0].kind", "\"finish\", \"rough\""},
       {rough_job("", "", false), "operation[0].part", "add a [[stock]] with part = \"wave_generator\""},

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <vector>
 
 #include "../support/designs.hpp"
@@ -164,6 +165,45 @@ TEST(ProgramCut, AModelCarriedToAFinerGridKeepsItsHeightsAndInterpolatesBetweenT
     if (r > cam.r_inner_mm + 0.5 && r < cam.r_outer_mm - 0.5) worst = std::max(worst, std::abs(carried.z_mm[i] - exact.z_mm[i]));
   }
   EXPECT_LT(worst, 0.06);  // the crest and root edges: a crease within one coarse cell
+}
+
+toolpath::Tool flat(double R) {
+  toolpath::Tool t = ball(R);
+  t.shape = toolpath::ToolShape::Flat;
+  return t;
+}
+
+TEST(ProgramCut, AStraightPlungeAndAFullSlotAreMeasuredAsSuchAndARampIsNoPlunge) {
+  const surface::PartFaces cam = surface::wave_generator_faces(test::d2());
+  SimulationOptions o = window(0.02);
+  o.measure_engagement = true;
+  const toolpath::Tool tool = flat(1.0);
+  // Down 0.5 mm into the flat top at z = 7, then a slot 3 mm long at that depth (the tip is the CL point).
+  std::vector<ToolPosition> p = line({38.0, 0.0, 7.5}, {38.0, 0.0, 6.5}, 100);
+  const std::vector<ToolPosition> slot = line({38.0, 0.0, 6.5}, {41.0, 0.0, 6.5}, 300);
+  p.insert(p.end(), slot.begin() + 1, slot.end());
+  HeightField stock = blank_of(cam, o);
+  const CutStats stats = cut(stock, tool, p, o);
+  EXPECT_NEAR(stats.max_plunge_mm, 0.5, 0.011);            // the descent while cutting, to a step
+  EXPECT_NEAR(stats.steepest_descent_rad, std::numbers::pi / 2.0, 1e-12);
+  EXPECT_NEAR(stats.max_axial_engagement_mm, 0.5, 1e-9);   // the slot's depth
+  EXPECT_NEAR(stats.max_radial_engagement_mm, 2.0, 0.05);  // a full slot: the diameter, to the grid's resolution
+  // A second pass beside it, 0.8 mm over, its front within the slot's straight part: the strip it adds is 0.8 mm wide.
+  std::vector<ToolPosition> beside = line({38.0, 0.8, 6.5}, {40.0, 0.8, 6.5}, 200);
+  const CutStats second = cut(stock, tool, beside, o);
+  EXPECT_NEAR(second.max_radial_engagement_mm, 0.8, 0.045);
+  EXPECT_NEAR(second.max_axial_engagement_mm, 0.5, 1e-9);
+  // The same depth reached by a ramp of 3 degrees is no plunge, and its width is the diameter again.
+  const double run = 0.5 / std::tan(3.0 * std::numbers::pi / 180.0);
+  const std::vector<ToolPosition> ramp = line({36.1, -2.0, 7.0}, {36.1, -2.0 + run, 6.5}, 2000);
+  SimulationOptions wide = o;
+  wide.region = Region{34.0, 46.0, -4.0, 8.0};
+  HeightField big = blank_of(cam, wide);
+  const CutStats ramped = cut(big, tool, ramp, wide);
+  EXPECT_EQ(ramped.max_plunge_mm, 0.0);
+  EXPECT_NEAR(ramped.steepest_descent_rad, 3.0 * std::numbers::pi / 180.0, 1e-9);
+  EXPECT_GT(ramped.cutting_positions, 1000u);
+  EXPECT_NEAR(ramped.max_radial_engagement_mm, 2.0, 0.1);
 }
 
 }  // namespace

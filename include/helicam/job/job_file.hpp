@@ -70,6 +70,9 @@ struct Operation {
   std::string tool;                       ///< name of a [[tool]]
   toolpath::PlanOptions plan;             ///< finishing: strategy, tolerances, flanks, linking; the axis policy set from `axis`
   toolpath::RoughOptions rough;           ///< roughing: layers, rings, stock to leave, chord tolerance
+  /// Roughing: the deepest plunge into material its simulation allows (steps that descend more than they move
+  /// sideways, in a run that cuts) [mm], >= 0; deeper fails the operation.
+  double max_plunge_mm = 0.1;
   AxisChoice axis = AxisChoice::Fixed;    ///< how the tool axis is chosen
   double feed_mm_per_min = 600.0;         ///< cutting feed [mm/min], > 0
   double rapid_mm_per_min = 10000.0;      ///< rapid traverse for the time estimate [mm/min], > 0

@@ -65,6 +65,9 @@ struct OperationSummary {
   double sim_removed_mm3 = 0.0;        ///< simulated roughing: material removed from the blank over the face [mm^3]
   double sim_air_cut_fraction = 0.0;   ///< simulated roughing: share of the motion samples that removed nothing
   double sim_max_axial_engagement_mm = 0.0;  ///< simulated roughing: the deepest removal by one position at one spot [mm]
+  double sim_max_radial_engagement_mm = 0.0; ///< simulated roughing: the widest cut of a lateral step [mm]
+  double sim_max_plunge_mm = 0.0;            ///< simulated roughing: the deepest straight plunge into material [mm]
+  double sim_steepest_descent_deg = 0.0;     ///< simulated roughing: the steepest descent while cutting [deg]
   std::string material_from;           ///< simulated: what the material model was before it ("blank", "design +
                                        ///< verify_allowance_mm", or the operation that last cut the part)
   int sim_rapid_hits = 0;              ///< simulated: rapids (G0) that meet material

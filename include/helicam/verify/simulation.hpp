@@ -106,6 +106,13 @@ struct CutStats {
   /// material, and the deepest removal at one cell by one position (the axial depth of cut) [mm]; 0 without.
   std::size_t cutting_positions = 0;
   double max_axial_engagement_mm = 0.0;
+  /// With measure_engagement: the widest cut of a sideways step (the width, across the step, of the cells it cut, plus
+  /// a cell: 2R in a full slot, to a cell) [mm], the deepest straight plunge (a run of cutting steps that descend
+  /// within 5° of the tool axis, their descent summed) [mm], and the steepest descent of a cutting step (from the face
+  /// plane: 90° straight down) [rad]; 0 without.
+  double max_radial_engagement_mm = 0.0;
+  double max_plunge_mm = 0.0;
+  double steepest_descent_rad = 0.0;
 };
 
 /// Cuts the stock with the tool at every position (the positions must be close enough that the ball's

@@ -150,7 +150,7 @@ json summary_json(const OperationSummary& s, const fs::path& staged) {
           {"simulated_uncut_band_area_mm2", to_target ? json() : simulated(s.sim_uncut_band_area_mm2)},
           {"simulated_max_left_mm", to_target ? simulated(s.sim_max_left_mm) : json()},
           {"simulated_mean_left_mm", to_target ? simulated(s.sim_mean_left_mm) : json()},
-          {"simulated_removed_mm3", to_target ? simulated(s.sim_removed_mm3) : json()},
+          {"simulated_removed_mm3", simulated(s.sim_removed_mm3)},
           {"simulated_air_cut_fraction", to_target ? simulated(s.sim_air_cut_fraction) : json()},
           {"simulated_max_axial_engagement_mm", to_target ? simulated(s.sim_max_axial_engagement_mm) : json()},
           {"simulated_max_radial_engagement_mm", to_target ? simulated(s.sim_max_radial_engagement_mm) : json()},
@@ -274,6 +274,13 @@ json rapid_hits_json(const verify::ProgramCut& cut, const Material& before, Oper
   return hits;
 }
 
+/// The material of a model above z = 0 over the face's cells [mm^3] (differences of it are what an operation removed).
+double material_volume_mm3(const verify::HeightField& field) {
+  double sum = 0.0;
+  for (const double z : field.z_mm) sum += std::isnan(z) ? 0.0 : z;
+  return sum * field.cell_mm * field.cell_mm;
+}
+
 /// Simulates the operation's cut, adds its figures to the summary, writes the deviation report.
 void simulate(const Operation& op, const toolpath::Tool& tool, const surface::PartFaces& part,
               const post::MachineProgram& program, Material& material, const core::Execution& execution,
@@ -283,6 +290,7 @@ void simulate(const Operation& op, const toolpath::Tool& tool, const surface::Pa
   verify::HeightField& stock = material.field;
   s.material_from = material.from;
   const double step_mm = verify::motion_step_mm(R, kMotionSamplingErrorMm);
+  const double before_mm3 = material_volume_mm3(stock);
   const verify::ProgramCut program_cut =
       verify::cut_program(stock, tool, machine_motion(op, tool, program, step_mm, core::unbounded, execution),
                           op.simulation, op.check.gouge_tolerance_mm, execution);
@@ -298,6 +306,7 @@ void simulate(const Operation& op, const toolpath::Tool& tool, const surface::Pa
   s.sim_max_gouge_mm = d.max_gouge_mm;
   s.sim_max_scallop_mm = d.max_scallop_mm;
   s.sim_mean_scallop_mm = d.mean_scallop_mm;
+  s.sim_removed_mm3 = before_mm3 - material_volume_mm3(stock);
   s.sim_root_residual_mm = d.max_outside_band_mm;
   s.sim_most_left_x_mm = d.max_outside_band_xy.x();
   s.sim_most_left_y_mm = d.max_outside_band_xy.y();
@@ -330,6 +339,7 @@ void simulate(const Operation& op, const toolpath::Tool& tool, const surface::Pa
                        {"root_residual_capped_by_allowance", s.sim_root_residual_capped},
                        {"uncut_band_cells", d.uncut_band_cells},
                        {"uncut_band_area_mm2", d.uncut_band_area_mm2},
+                       {"removed_mm3", s.sim_removed_mm3},
                        {"symmetry_order", cut.symmetry_order},
                        {"periodic_positions", cut.periodic_positions},
                        {"other_positions", cut.other_positions},
@@ -352,12 +362,7 @@ void simulate_to_target(const Operation& op, const toolpath::Tool& tool, const s
   sim.measure_engagement = true;
   verify::HeightField& field = material.field;
   s.material_from = material.from;
-  const auto volume = [&] {
-    double sum = 0.0;
-    for (const double z : field.z_mm) sum += std::isnan(z) ? 0.0 : z;
-    return sum * field.cell_mm * field.cell_mm;
-  };
-  const double before_mm3 = volume();
+  const double before_mm3 = material_volume_mm3(field);
   const std::vector<float> before(field.z_mm.begin(), field.z_mm.end());  // what this operation is measured on
   const double error_mm = 0.5 * op.check.gouge_tolerance_mm;
   const double curvature_radius = tool.shape == toolpath::ToolShape::Flat ? tool.radius_mm : toolpath::corner_radius_of(tool);
@@ -370,7 +375,7 @@ void simulate_to_target(const Operation& op, const toolpath::Tool& tool, const s
   const verify::ProgramCut program_cut =
       verify::cut_program(field, tool, std::move(motion), sim, op.check.gouge_tolerance_mm, execution);
   const verify::CutStats& cut = program_cut.stats;
-  s.sim_removed_mm3 = before_mm3 - volume();
+  s.sim_removed_mm3 = before_mm3 - material_volume_mm3(field);
   s.sim_air_cut_fraction = n_positions ? 1.0 - static_cast<double>(cut.cutting_positions) / static_cast<double>(n_positions) : 0.0;
   s.sim_max_axial_engagement_mm = cut.max_axial_engagement_mm;
   s.sim_max_radial_engagement_mm = cut.max_radial_engagement_mm;

@@ -479,6 +479,8 @@ TEST(RunCommand, AProcessFromTheBlankIsSimulatedOnOneMaterialModelAndARapidIntoI
   EXPECT_LE(finish["simulated_max_gouge_mm"].get<double>(), 0.0005);
   EXPECT_LE(finish["simulated_max_scallop_mm"].get<double>(), 0.005 + 0.0002);
   EXPECT_EQ(finish["simulated_uncut_band_area_mm2"], 0.0);
+  EXPECT_GT(finish["simulated_removed_mm3"].get<double>(), 1.0);  // the semi-finishing's 0.05 mm over the band
+  EXPECT_LT(finish["simulated_removed_mm3"].get<double>(), semi["simulated_removed_mm3"].get<double>());
   // The roots outside the band hold what the semi-finishing left there, measured, not the assumed allowance.
   EXPECT_FALSE(finish["simulated_root_residual_capped"].get<bool>());
   EXPECT_GT(finish["simulated_root_residual_mm"].get<double>(), 0.005);

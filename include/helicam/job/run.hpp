@@ -62,7 +62,7 @@ struct OperationSummary {
   double sim_uncut_band_area_mm2 = 0.0;   ///< band area never touched [mm^2]
   double sim_max_left_mm = 0.0;        ///< simulated roughing: most material left above its target [mm]
   double sim_mean_left_mm = 0.0;       ///< simulated roughing: mean material left above its target [mm]
-  double sim_removed_mm3 = 0.0;        ///< simulated roughing: material removed from the blank over the face [mm^3]
+  double sim_removed_mm3 = 0.0;        ///< simulated: material removed from the part's model over the face [mm^3]
   double sim_air_cut_fraction = 0.0;   ///< simulated roughing: share of the motion samples that removed nothing
   double sim_max_axial_engagement_mm = 0.0;  ///< simulated roughing: the deepest removal by one position at one spot [mm]
   double sim_max_radial_engagement_mm = 0.0; ///< simulated roughing: the widest cut of a lateral step [mm]

@@ -276,7 +276,7 @@ namespace {
 
 /// What cut_cells saw of each position: the deepest material it removed (or, probing, would remove) at one cell [mm],
 /// 0 in the air, and how far the cells it cut lie either side of its motion (across the step from the position
-/// before it, in the face plane: the lowest and the highest offset) [mm].
+/// before it, in the face plane: the lowest and the highest offset; not measured when probing) [mm].
 struct Engagement {
   std::vector<float> depth_mm;
   std::vector<float> across_min_mm, across_max_mm;
@@ -353,7 +353,7 @@ void cut_cells(HeightField& f, const toolpath::Tool& tool, std::span<const ToolP
       // The unit normal to the step from the position before, in the face plane (0: no sideways motion), and the
       // offsets along it of the cells this position cuts.
       Eigen::Vector2d across = Eigen::Vector2d::Zero();
-      if (seen && index > 0) {
+      if (seen && !probe && index > 0) {
         const Eigen::Vector2d d = (pos.center_mm - positions[index - 1].center_mm).head<2>();
         if (d.norm() > 0.0) across = Eigen::Vector2d(-d.y(), d.x()).normalized();
       }
@@ -431,7 +431,7 @@ void cut_cells(HeightField& f, const toolpath::Tool& tool, std::span<const ToolP
                   const double bottom = pos.center_mm.z() - end_below(e2);
                   if (bottom < row[ix]) {  // false for NaN: cells outside the face
                     removed = std::max(removed, row[ix] - bottom);
-                    if (seen) engaged(x, f.y_of(iy), row[ix] - bottom);
+                    if (seen && !probe) engaged(x, f.y_of(iy), row[ix] - bottom);
                     if (!probe) row[ix] = bottom;
                   }
                 }
@@ -461,7 +461,7 @@ void cut_cells(HeightField& f, const toolpath::Tool& tool, std::span<const ToolP
                 if (p->z_low < z && !misses(*p, x, y)) z = std::min(z, lowest_on_piece(*p, x, y));
               }
               removed = std::max(removed, before - z);
-              if (seen) engaged(x, y, before - z);
+              if (seen && !probe) engaged(x, y, before - z);
               if (!probe) cell = z;
               new_max = std::max(new_max, z);
             }
